@@ -1,0 +1,105 @@
+"""What every impl function shares: the registry of implemented IDs, the array namespace, and
+the bad-input rules (DESIGN.md: raise ``DomainError`` naming the argument and the rule; inside
+jit/tracing, where raising is impossible, answer NaN instead)."""
+from __future__ import annotations
+
+from typing import Callable
+
+import array_api_compat
+import numpy as np
+
+from cgconform.spec.errors import DomainError
+
+IMPLS: dict[str, Callable] = {}
+
+
+def implements(formula_id: str):
+    """Mark a function (or class) as the reference implementation of a spec ID."""
+
+    def mark(obj):
+        if formula_id in IMPLS:
+            raise ValueError(f"{formula_id!r} is implemented twice")
+        IMPLS[formula_id] = obj
+        try:
+            obj.__cgconform_id__ = formula_id
+        except AttributeError:  # a tuple of classes, say
+            pass
+        return obj
+
+    return mark
+
+
+def namespace(*arrays):
+    return array_api_compat.array_namespace(*arrays)
+
+
+def asarrays(**named):
+    """Accept arrays of any supported backend, and Python numbers or nested lists (read in the
+    arrays' namespace, with their floating dtype; numpy float64 when nothing is an array).
+    Returns (xp, list of floating arrays) with one common floating dtype."""
+    given = {k: x for k, x in named.items() if _is_array(x)}
+    xp = namespace(*given.values()) if given else array_api_compat.array_namespace(np.empty(0))
+    floats = [x.dtype for x in given.values() if xp.isdtype(x.dtype, "real floating")]
+    default = xp.result_type(*floats) if floats else xp.float64
+    out = []
+    for name, x in named.items():
+        if name not in given:
+            try:
+                x = xp.asarray(np.asarray(x, dtype=np.float64).tolist(), dtype=default)
+            except (TypeError, ValueError):
+                raise DomainError(name, f"must be an array of real numbers, got {type(x).__name__}") from None
+        if xp.isdtype(x.dtype, "bool") or xp.isdtype(x.dtype, "complex floating"):
+            raise DomainError(name, f"must be real numbers, got dtype {x.dtype}")
+        if not xp.isdtype(x.dtype, "real floating"):
+            x = xp.astype(x, default)
+        out.append(x)
+    dtype = xp.result_type(*out) if len(out) > 1 else out[0].dtype
+    return xp, [xp.astype(x, dtype) if x.dtype != dtype else x for x in out]
+
+
+def _is_array(x) -> bool:
+    try:
+        array_api_compat.array_namespace(x)
+        return True
+    except TypeError:
+        return False
+
+
+def need_shape(name: str, x, core: tuple) -> None:
+    """Check the trailing (core) shape; ``None`` in ``core`` matches any length."""
+    shape = tuple(x.shape)
+    want = "(..., " + ", ".join("n" if c is None else str(c) for c in core) + ")" if core else "(...)"
+    if len(shape) < len(core) or any(c is not None and s != c for s, c in zip(shape[len(shape) - len(core):], core)):
+        raise DomainError(name, f"must have shape {want}, got {shape}")
+
+
+def is_traced(x) -> bool:
+    """True inside jax.jit / vmap / grad tracing, where values are unknown and cannot raise."""
+    cls = type(x)
+    if cls.__module__.startswith("jax"):
+        import jax
+
+        return isinstance(x, jax.core.Tracer)
+    return False
+
+
+def reject(xp, bad, result, name: str, rule: str):
+    """Bad input, element-wise: raise (eager) or give NaN (traced). ``bad`` is a boolean array
+    broadcastable against ``result``'s batch shape (one trailing axis of ``result`` added if
+    needed)."""
+    if is_traced(bad) or is_traced(result):
+        while bad.ndim < result.ndim:
+            bad = bad[..., None]
+        return xp.where(bad, xp.asarray(float("nan"), dtype=result.dtype), result)
+    if bool(xp.any(bad)):
+        raise DomainError(name, rule)
+    return result
+
+
+def unit_roundoff(xp, dtype) -> float:
+    return float(xp.finfo(dtype).eps) / 2
+
+
+def lastdot(xp, a, b):
+    """Sum over the last axis of a * b: the plain dot product, batched."""
+    return xp.sum(a * b, axis=-1)

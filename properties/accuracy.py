@@ -1,0 +1,236 @@
+"""The accuracy check: a target against the spec's exact oracle, in the spec's metric and bound,
+and the generic laws every ID gets from its spec record (accuracy, the seed's worked examples,
+NaN propagation, rejection of bad input)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from cgconform.spec import exact as X
+from cgconform.spec.errors import DomainError
+from cgconform.spec.formula import Formula, get
+
+from .law import OutOfDomain, Violation, dtype_of, law
+
+
+def flat(x) -> list:
+    if isinstance(x, (list, tuple)):
+        return [v for item in x for v in flat(item)]
+    return [x]
+
+
+def exact_inputs(formula: Formula, case: dict) -> dict:
+    """The case's inputs as exact numbers (nested lists of Fractions); non-numbers pass."""
+    out = {}
+    for arg in formula.inputs:
+        v = case[arg.name]
+        if isinstance(v, np.ndarray) and v.dtype.kind == "f":
+            if not np.all(np.isfinite(v)):
+                raise OutOfDomain(f"{arg.name} is not finite")
+            out[arg.name] = X.fractions_of(v)
+        else:
+            out[arg.name] = v
+    return out
+
+
+def bound_of(formula: Formula, dtype, scale, flush: bool = False) -> float:
+    """c * (u * scale + eta), as an mpf."""
+    tol = formula.tolerance
+    return X.MP.mpf(tol.c) * (X.MP.mpf(X.unit_roundoff(dtype)) * X.to_mp(scale) + X.MP.mpf(X.eta(dtype, flush)))
+
+
+def flushes(target) -> bool:
+    """Does the target's arithmetic flush subnormals to zero (FTZ/DAZ)? Then eta is the
+    smallest normal, and inputs with subnormal components say nothing (they are read as 0)."""
+    return bool(getattr(target, "flushes_subnormals", False))
+
+
+def eta_for(target, dtype) -> float:
+    return X.eta(dtype, flushes(target))
+
+
+def skip_if_flushed(target, case: dict) -> None:
+    if not flushes(target):
+        return
+    for v in case.values():
+        if isinstance(v, np.ndarray) and v.dtype.kind == "f":
+            fi = np.finfo(v.dtype)
+            if np.any((v != 0) & (np.abs(v) < fi.tiny)):
+                raise OutOfDomain("subnormal input on a target that flushes subnormals")
+
+
+def in_domain(formula: Formula, ex: dict, dtype) -> bool:
+    """Inside the formula's float domain: its own rule, and no exact value (result or scale)
+    beyond the dtype's range (there an overflow to inf is the right answer, not an error)."""
+    if formula.domain is not None and not formula.domain(**ex):
+        return False
+    if formula.exact_output:
+        return True
+    fmax = X.fmt(dtype)[2]
+    vals = flat(formula.oracle_for(dtype)(**ex)) + flat(formula.tolerance.scale(**ex))
+    return all(abs(X.to_fraction(v) if not isinstance(v, bool) else 0) <= fmax for v in vals)
+
+
+def measure(formula: Formula, case: dict, got, expected=None, flush: bool = False) -> float:
+    """Error of ``got`` in units of the bound (worst component); raises Violation above 1."""
+    dtype = dtype_of(case)
+    ex = exact_inputs(formula, case)
+    exp = formula.oracle_for(dtype)(**ex) if expected is None else expected
+    if formula.exact_output:
+        want = flat(exp)
+        have = flat(np.asarray(got).tolist()) if not isinstance(got, str) else [got]
+        for i, (h, w) in enumerate(zip(have, want)):
+            if w is None:  # either answer is right here (the spec's acceptable zone)
+                continue
+            if h != w:
+                raise Violation(f"component {i}: got {h!r}, the spec says {w!r}", math.inf)
+        if len(have) != len(want):
+            raise Violation(f"got {len(have)} components, expected {len(want)}", math.inf)
+        return 0.0
+    got = np.asarray(got)
+    if got.dtype != dtype:
+        raise Violation(f"dtype not preserved: {dtype} in, {got.dtype} out", math.inf)
+    have = flat(got.tolist())
+    want = flat(exp)
+    scales = flat(formula.tolerance.scale(**ex))
+    if len(scales) == 1 and len(want) > 1:
+        scales = scales * len(want)
+    if len(have) != len(want):
+        raise Violation(f"got shape {got.shape}, expected {len(want)} components", math.inf)
+    worst, detail = 0.0, ""
+    for i, (h, w, s) in enumerate(zip(have, want, scales)):
+        b = bound_of(formula, dtype, s, flush)
+        if not math.isfinite(h):
+            ratio = math.inf
+        else:
+            ratio = float(abs(X.to_mp(X.to_fraction(h)) - X.to_mp(w)) / b)
+        if ratio > worst or (i == 0 and worst == 0):
+            worst = ratio
+            ulps = (float(abs(X.to_fraction(h) - X.to_fraction(w)) / X.ulp(w, dtype))
+                    if math.isfinite(h) else math.inf)
+            detail = (f"component {i}: got {h!r}, exact {X.round_to(w, dtype)!r} ({ulps:.3g} ulps), "
+                      f"error {ratio:.3g} x bound (c={formula.tolerance.c}, scale={float(X.to_mp(s)):.3g})")
+    if worst > 1:
+        raise Violation(detail, worst)
+    return worst
+
+
+def call_in_domain(target, formula: Formula, case: dict):
+    try:
+        return target.call(formula.id, **case)
+    except DomainError as e:
+        raise Violation(f"raised on an input inside the domain: {e}", math.inf) from None
+
+
+def accuracy_law(formula_id: str, strategy, fixed=None, doc=""):
+    """impl (or any target) against the oracle, within the spec's bound, on in-domain cases."""
+    formula = get(formula_id)
+
+    def check(target, case):
+        ex = exact_inputs(formula, case)
+        if not in_domain(formula, ex, dtype_of(case)):
+            raise OutOfDomain("outside the formula's domain")
+        skip_if_flushed(target, case)
+        return measure(formula, case, call_in_domain(target, formula, case), flush=flushes(target))
+
+    law("accuracy", formula_id, strategy,
+        doc or ("agrees with the exact oracle within the spec's bound" if not formula.exact_output
+                else "gives the oracle's exact answer"),
+        fixed=fixed)(check)
+
+
+def _example_cases(formula: Formula, dtype):
+    cases = []
+    for ex in formula.examples:
+        case = {}
+        for arg in formula.inputs:
+            v = ex.inputs[arg.name]
+            case[arg.name] = np.asarray(v, dtype=dtype) if not isinstance(v, str) and v is not None else v
+        cases.append((case, ex))
+    return cases
+
+
+def examples_law(formula_id: str):
+    """The seed's worked examples: the target reproduces the seed's stated results."""
+    formula = get(formula_id)
+
+    def check(target, case):
+        case = dict(case)
+        i = case.pop("_example")
+        ex = formula.examples[i]
+        for arg in formula.inputs:  # an example that the dtype cannot hold exactly says nothing
+            v = case[arg.name]
+            if isinstance(v, np.ndarray) and X.fractions_of(v) != _exactly(ex.inputs[arg.name]):
+                raise OutOfDomain("example not representable in this dtype")
+        expected = _exactly(ex.expected)
+        return measure(formula, case, call_in_domain(target, formula, case), expected=expected, flush=flushes(target))
+
+    law("seed_examples", formula_id, None,
+        "reproduces the seed's worked examples: " + "; ".join(sorted({e.source for e in formula.examples})),
+        fixed=lambda dtype: [dict(c, _example=i) for i, (c, _) in enumerate(_example_cases(formula, dtype))])(check)
+
+
+def _exactly(v):
+    if isinstance(v, (list, tuple)):
+        return [_exactly(x) for x in v]
+    if isinstance(v, (bool, str)) or v is None:
+        return v
+    return X.to_fraction(v)
+
+
+def nan_law(formula_id: str, strategy):
+    """NaN in gives NaN out (or, where the spec's nan_policy is 'raise', a clear error)."""
+    formula = get(formula_id)
+    from hypothesis import strategies as st
+
+    float_args = [a.name for a in formula.inputs if a.kind not in ("op", "kind")]
+
+    def poisoned(dtype):
+        def poison(case, which, pos):
+            case = dict(case)
+            v = np.array(case[float_args[which % len(float_args)]], copy=True)
+            flat_v = v.reshape(-1)
+            flat_v[pos % flat_v.size] = np.nan
+            case[float_args[which % len(float_args)]] = v
+            return case
+
+        return st.tuples(strategy(dtype), st.integers(0, 10), st.integers(0, 10)).map(lambda t: poison(*t))
+
+    def check(target, case):
+        try:
+            got = target.call(formula.id, **case)
+        except DomainError as e:
+            if formula.nan_policy == "raise":
+                return None
+            raise Violation(f"NaN input raised {e!r}; the spec says NaN out") from None
+        if formula.nan_policy == "raise":
+            raise Violation(f"NaN input gave {got!r}; the spec says raise")
+        if not np.any(np.isnan(np.asarray(got, dtype=float))):
+            raise Violation(f"NaN input gave {np.asarray(got).tolist()!r}: a NaN was swallowed")
+        return None
+
+    doc = "NaN in gives NaN out" if formula.nan_policy == "propagate" else "NaN in raises a clear error"
+    law("nan", formula_id, poisoned, doc)(check)
+
+
+def rejects_law(formula_id: str, strategy, argument: str, rule: str, name="rejects"):
+    """Bad input is rejected: a raised error (DomainError naming ``argument`` from impl) or NaN;
+    a finite answer is silently wrong."""
+    formula = get(formula_id)
+
+    def check(target, case):
+        try:
+            got = target.call(formula.id, **case)
+        except DomainError as e:
+            if e.argument != argument:
+                raise Violation(f"the error names {e.argument!r}, not {argument!r}: {e}") from None
+            return None
+        except (ValueError, ArithmeticError):
+            return None  # another library's own error: rejected, reported as behaviour
+        arr = np.asarray(got, dtype=float)
+        if np.all(np.isnan(arr)):
+            return None
+        raise Violation(f"bad input ({argument}: {rule}) gave {arr.tolist()!r}: silently wrong")
+
+    law(name, formula_id, strategy, f"rejects bad input: {argument} {rule}")(check)

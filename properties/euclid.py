@@ -1,0 +1,1 @@
+"""Laws of chapter 2 (next)."""

@@ -1,0 +1,75 @@
+"""Laws: what every implementation of a spec ID must obey, written against a Target.
+
+A law draws cases (dicts of numpy arrays, named as the spec's inputs) from a Hypothesis
+strategy, plus deterministic edge cases, and checks each on the target. ``check`` returns the
+case's error in units of its bound (or None for a yes/no law) and raises ``Violation`` when the
+law fails. ``OutOfDomain`` drops a case the law does not speak about."""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+
+
+class Violation(AssertionError):
+    def __init__(self, message: str, ratio: float | None = None):
+        super().__init__(message)
+        self.ratio = ratio
+
+
+class OutOfDomain(Exception):
+    """The case lies outside what this law speaks about; it is not counted."""
+
+
+@dataclass(frozen=True)
+class Law:
+    name: str  # "<spec ID>:<law>", e.g. "affine.midpoint:accuracy"
+    ids: tuple  # spec IDs the law checks; a target must implement all of them
+    strategy: Callable  # dtype -> Hypothesis strategy of one case
+    check: Callable  # (target, case) -> ratio | None; raises Violation
+    doc: str
+    fixed: Callable | None = None  # dtype -> list of cases run before the random ones
+    dtypes: tuple = ("float32", "float64")
+
+    @property
+    def primary(self) -> str:
+        return self.ids[0]
+
+
+LAWS: dict[str, Law] = {}
+
+
+def law(name: str, ids, strategy, doc: str, fixed=None, dtypes=("float32", "float64")):
+    """Register the decorated check as a law."""
+    ids = (ids,) if isinstance(ids, str) else tuple(ids)
+
+    def deco(check):
+        full = name if ":" in name else f"{ids[0]}:{name}"
+        if full in LAWS:
+            raise ValueError(f"duplicate law {full}")
+        LAWS[full] = Law(full, ids, strategy, check, doc, fixed, dtypes)
+        return check
+
+    return deco
+
+
+def all_laws() -> list[Law]:
+    from . import affine, euclid, planes  # noqa: F401  (registration on import)
+
+    return sorted(LAWS.values(), key=lambda l: l.name)
+
+
+def get_law(name: str) -> Law:
+    all_laws()
+    try:
+        return LAWS[name]
+    except KeyError:
+        raise KeyError(f"no law {name!r}") from None
+
+
+def dtype_of(case: dict) -> np.dtype:
+    for v in case.values():
+        if isinstance(v, np.ndarray) and v.dtype.kind == "f":
+            return v.dtype
+    return np.dtype(np.float64)

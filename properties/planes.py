@@ -1,0 +1,1 @@
+"""Laws of chapter 3 (filled in by its own change)."""

@@ -1,0 +1,153 @@
+"""Run a law on a target: the deterministic edge cases, then Hypothesis (derandomised unless a
+seed is given), shrinking any failure to a minimal counterexample with a replay command."""
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from hypothesis import HealthCheck, Phase, Verbosity, given, reject, seed as hseed, settings
+
+from .law import Law, OutOfDomain, Violation
+from .target import Target
+
+PROFILES = {
+    # examples per (law, target, dtype); all derandomised by default, so CI cannot flake
+    "quick": 15,
+    "default": 40,
+    "thorough": 1000,
+}
+MIN_VALID = 3  # fewer in-domain cases than this means the strategy, not the target, is wrong
+
+
+@dataclass
+class LawResult:
+    law: str
+    ids: tuple
+    target: str
+    dtype: str
+    status: str  # pass | fail | error | skip
+    worst: float | None = None  # in units of the bound (1 = at the bound)
+    examples: int = 0
+    counterexample: dict | None = None
+    message: str = ""
+    replay: str = ""
+
+    def to_json(self) -> dict:
+        d = dict(self.__dict__)
+        d["ids"] = list(self.ids)
+        d["bound"] = 1.0
+        if d["worst"] is not None and not math.isfinite(d["worst"]):
+            d["worst"] = "inf"
+        return d
+
+
+def case_to_json(case: dict) -> dict:
+    out = {}
+    for k, v in case.items():
+        if isinstance(v, np.ndarray):
+            out[k] = {"dtype": str(v.dtype), "value": [repr(float(x)) for x in v.reshape(-1)], "shape": list(v.shape)}
+        else:
+            out[k] = v
+    return out
+
+
+def case_from_json(data: dict) -> dict:
+    out = {}
+    for k, v in data.items():
+        if isinstance(v, dict) and "dtype" in v:
+            out[k] = np.array([float(x) for x in v["value"]], dtype=v["dtype"]).reshape(v["shape"])
+        else:
+            out[k] = v
+    return out
+
+
+def replay_command(law: Law, target: Target, case: dict) -> str:
+    blob = json.dumps(case_to_json(case), separators=(",", ":"))
+    return f"cgconform replay {law.name} --target {target.name} --case '{blob}'"
+
+
+def run_once(law: Law, target: Target, case: dict):
+    """One case; returns (ratio or None). Raises Violation, OutOfDomain or the target's error."""
+    return law.check(target, case)
+
+
+def _settings(profile: str, seed: int | None):
+    return settings(
+        max_examples=PROFILES[profile],
+        derandomize=seed is None,
+        database=None,
+        deadline=None,
+        print_blob=False,
+        verbosity=Verbosity.quiet,
+        phases=(Phase.explicit, Phase.reuse, Phase.generate, Phase.shrink),
+        suppress_health_check=list(HealthCheck),
+    )
+
+
+def _run_all(law: Law, dtype: str, profile: str, seed: int | None, one) -> None:
+    for case in (law.fixed(np.dtype(dtype)) if law.fixed else []):
+        one(case)
+    if law.strategy is None:
+        return
+
+    def body(case):
+        if not one(case):
+            reject()
+
+    test = _settings(profile, seed)(given(law.strategy(np.dtype(dtype)))(body))
+    if seed is not None:
+        test = hseed(seed)(test)
+    test()
+
+
+def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed: int | None = None) -> LawResult:
+    res = LawResult(law.name, law.ids, target.name, dtype, "pass", worst=None)
+    missing = [i for i in law.ids if not target.supports(i)]
+    if missing:
+        res.status, res.message = "skip", f"target lacks {', '.join(missing)}"
+        return res
+    if dtype not in law.dtypes:
+        res.status, res.message = "skip", f"law is for {', '.join(law.dtypes)}"
+        return res
+    state = {"worst": None, "n": 0, "fail": None}
+
+    def one(case):
+        try:
+            r = run_once(law, target, case)
+        except OutOfDomain:
+            return False
+        except Violation as v:
+            state["fail"] = (case, str(v), v.ratio)
+            raise
+        except Exception as e:  # a target's crash is a finding, with its input
+            state["fail"] = (case, f"{type(e).__name__}: {e}", None)
+            raise
+        state["n"] += 1
+        if r is not None:
+            state["worst"] = r if state["worst"] is None else max(state["worst"], r)
+        return True
+
+    try:
+        with np.errstate(all="ignore"):  # overflow to inf is the targets' business, judged by the laws
+            _run_all(law, dtype, profile, seed, one)
+    except Exception:
+        case, msg, ratio = state["fail"] if state["fail"] else ({}, "failed", None)
+        res.status = "fail"
+        res.message = msg
+        res.counterexample = case_to_json(case)
+        res.replay = replay_command(law, target, case)
+        ratios = [r for r in (ratio, state["worst"]) if r is not None]
+        res.worst = max(ratios) if ratios else None
+        res.examples = state["n"]
+        return res
+    res.examples = state["n"]
+    res.worst = state["worst"]
+    if res.examples < MIN_VALID and law.strategy is not None:
+        res.status = "error"
+        res.message = f"only {res.examples} in-domain cases: the law's strategy misses its domain"
+    elif res.examples == 0:
+        res.status = "skip"
+        res.message = "no case representable in this dtype"
+    return res

@@ -1,0 +1,177 @@
+"""Targets: anything the laws can be run against. A target takes and returns numpy arrays at its
+edge (it converts to its own library, and to its own conventions, inside ``call``)."""
+from __future__ import annotations
+
+import importlib
+from typing import Callable
+
+import numpy as np
+
+from cgconform.spec.errors import AffineTypeError
+
+BACKENDS = ("numpy", "jax", "torch")
+DTYPES = ("float32", "float64")
+
+
+class Unsupported(Exception):
+    """The target does not implement this spec ID."""
+
+
+class Target:
+    """Base class. Subclasses set ``name`` and ``version`` and implement ``ops``: a dict from spec
+    ID to a callable taking the spec's inputs as numpy arrays (keyword arguments named as in the
+    spec) and returning a numpy array (or, for kind outputs, a string)."""
+
+    name = "target"
+    version = ""
+    flushes_subnormals = False  # FTZ/DAZ arithmetic; see properties.accuracy.flushes
+    conventions = "cgconform canonical (spec/conventions.py)"
+
+    def ops(self) -> dict[str, Callable]:
+        raise NotImplementedError
+
+    def supports(self, formula_id: str) -> bool:
+        return formula_id in self._ops()
+
+    def _ops(self):
+        cache = getattr(self, "_ops_cache", None)
+        if cache is None:
+            cache = self._ops_cache = dict(self.ops())
+        return cache
+
+    def call(self, formula_id: str, **inputs):
+        try:
+            fn = self._ops()[formula_id]
+        except KeyError:
+            raise Unsupported(f"{self.name} does not implement {formula_id}") from None
+        return fn(**inputs)
+
+    def __repr__(self):
+        return f"<target {self.name}>"
+
+
+def backend_module(backend: str):
+    """Import a backend (jax with float64 enabled), or raise ImportError with the reason."""
+    if backend == "numpy":
+        return np
+    if backend == "jax":
+        import jax
+
+        jax.config.update("jax_enable_x64", True)  # float64 is asked for; float32 stays float32
+        import jax.numpy as jnp
+
+        return jnp
+    if backend == "torch":
+        return importlib.import_module("torch")
+    raise ValueError(f"unknown backend {backend!r}; one of {BACKENDS}")
+
+
+def backend_version(backend: str) -> str:
+    mod = backend_module(backend)
+    if backend == "jax":
+        import jax
+
+        return jax.__version__
+    return mod.__version__
+
+
+def to_backend(backend: str, x: np.ndarray):
+    x = np.asarray(x)
+    if backend == "numpy":
+        return x.copy()
+    if backend == "jax":
+        return backend_module("jax").asarray(x)
+    torch = backend_module("torch")
+    return torch.from_numpy(np.array(x, copy=True))
+
+
+def from_backend(x) -> np.ndarray:
+    if hasattr(x, "detach"):
+        return x.detach().cpu().numpy()
+    return np.asarray(x)
+
+
+def probe_flush(backend: str) -> bool:
+    """True when the backend's arithmetic flushes subnormals to zero (XLA on CPU does)."""
+    tiny = np.array([np.finfo(np.float64).smallest_subnormal * 4], dtype=np.float64)
+    return bool(from_backend(to_backend(backend, tiny) * 1.0)[0] == 0)
+
+
+class ImplTarget(Target):
+    """cgconform's own impl, on one backend."""
+
+    def __init__(self, backend: str = "numpy"):
+        if backend not in BACKENDS:
+            raise ValueError(f"unknown backend {backend!r}; one of {BACKENDS}")
+        self.backend = backend
+        self.name = f"impl-{backend}"
+        backend_module(backend)  # ImportError here if the backend is not installed
+        self.version = backend_version(backend)
+        self.flushes_subnormals = probe_flush(backend)
+
+    def ops(self):
+        from cgconform.impl import IMPLS
+
+        return {fid: self._wrap(fid, fn) for fid, fn in IMPLS.items()}
+
+    def _wrap(self, fid, fn):
+        if isinstance(fn, tuple):  # the typed layer: (Point, Vector) classes
+            return lambda **kw: typed_probe(fn, self.backend, **kw)
+
+        def call(**inputs):
+            args = {k: to_backend(self.backend, v) for k, v in inputs.items()}
+            return from_backend(fn(**args))
+
+        return call
+
+
+def typed_probe(classes, backend: str, op: str, left: str, right):
+    """Apply ``op`` to values of kinds ``left`` and ``right`` (None for a unary op) built with the
+    typed layer ``classes = (Point, Vector)``; return the result's kind, or 'error' when the
+    layer raises AffineTypeError. Any other outcome is returned as it is, for the law to judge."""
+    Point, Vector = classes
+
+    def make(kind):
+        coords = to_backend(backend, np.array([1.0, 2.0, 3.0]))
+        if kind == "point":
+            return Point(coords)
+        if kind == "vector":
+            return Vector(coords)
+        return 2.0
+
+    a = make(left)
+    b = make(right) if right is not None else None
+    try:
+        if op == "+":
+            r = a + b
+        elif op == "-":
+            r = a - b
+        elif op == "*":
+            r = a * b
+        elif op == "neg":
+            r = -a
+        else:
+            raise ValueError(op)
+    except AffineTypeError:
+        return "error"
+    if isinstance(r, Point):
+        return "point"
+    if isinstance(r, Vector):
+        return "vector"
+    return f"untyped {type(r).__name__}"
+
+
+class OverrideTarget(Target):
+    """Another target with some operations replaced: how planted bugs are run."""
+
+    def __init__(self, base: Target, overrides: dict[str, Callable], name: str):
+        self.base = base
+        self.overrides = overrides
+        self.name = name
+        self.version = base.version
+
+    def ops(self):
+        ops = dict(self.base._ops())
+        ops.update(self.overrides)
+        return ops
+

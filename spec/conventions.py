@@ -1,0 +1,20 @@
+"""The spec's canonical conventions (DESIGN.md), stated once. Adapters convert to these."""
+
+COLUMN_VECTORS = "column vectors, p' = M @ p; right-handed coordinates"
+AFFINE_TYPES = "points [x, y, z] and vectors (x, y, z) are distinct types; point + point is undefined"
+RADIANS = "angles in radians"
+UNIT_NORMAL = "n is a unit vector: |(|n| - 1)| <= UNIT_TOL * u, never normalised silently"
+ANGLE_RANGE = "the angle between two vectors lies in [0, pi]"
+
+# How far from 1 a 'unit' vector's norm may be: normalising in floating point leaves
+# |(|n| - 1)| below about (3/2 + 3/2) u for 3 components; 8 u leaves room for a few more
+# operations upstream. It is a domain rule, not an accuracy tolerance.
+UNIT_TOL = 8
+
+ALL = {
+    "column_vectors": COLUMN_VECTORS,
+    "affine_types": AFFINE_TYPES,
+    "radians": RADIANS,
+    "unit_normal": UNIT_NORMAL,
+    "angle_range": ANGLE_RANGE,
+}

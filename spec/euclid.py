@@ -1,0 +1,308 @@
+"""Chapter 2 of the seed: the Euclidean space. Dot product, size (norm), distance,
+normalisation, the angle between vectors, perpendicularity, projections, the cross product."""
+from __future__ import annotations
+
+from fractions import Fraction
+
+from . import conventions as C
+from .exact import MP, unit_roundoff, vabs, vcross, vdot, vnorm, vscale, vsub
+from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register
+
+SEC_EUCLID = "Euclidean space: |u| = sqrt(u . u)"
+SEC_DOT = "the dot product"
+NONZERO = "nonzero (the zero vector has no direction)"
+
+
+def _dot(P, Q):
+    return vdot(P, Q)
+
+
+def _dot_scale(P, Q):
+    return vdot(vabs(P), vabs(Q))
+
+
+register(Formula(
+    id="euclid.dot",
+    title="Dot product P . Q = Px Qx + Py Qy + Pz Qz = |P||Q| cos a",
+    chapter=2,
+    section=SEC_DOT,
+    statement=r"\mathbf{P}\cdot\mathbf{Q} = P_xQ_x + P_yQ_y + P_zQ_z = |\mathbf{P}||\mathbf{Q}|\cos\alpha",
+    inputs=(Arg("P", (3,), "vector"), Arg("Q", (3,), "vector")),
+    output=Output("dot", (), "scalar"),
+    oracle=_dot,
+    tolerance=Tolerance(
+        c=3.0,
+        condition=r"kappa = \sum|P_i Q_i| / |P \cdot Q| (infinite for perpendicular vectors)",
+        why="three products and two sums, recursively: |error| <= gamma_3 sum|P_i Q_i|, gamma_3 ~ 3u",
+        scale=_dot_scale,
+    ),
+    examples=(Example({"P": [0, 1, 1], "Q": [-1, 1, -1]}, 0,
+                      "seed: A=[1,0,0], B=[1,1,1], C=[-1,1,-1]; AB . AC = 0(-1) + 1*1 + 1(-1) = 0"),
+              Example({"P": [1, 0, 0], "Q": [0, -1, 0]}, 0, "seed: P'=(1,0,0), Q'=(0,-1,0), P'.Q' = 0")),
+))
+
+
+def _norm(P):
+    return vnorm(P)
+
+
+def _rel(c_norm):
+    def scale(**kw):
+        return abs(c_norm(**kw))
+
+    return scale
+
+
+register(Formula(
+    id="euclid.norm",
+    title="Size of a vector |P| = sqrt(Px^2 + Py^2 + Pz^2)",
+    chapter=2,
+    section="size of a vector",
+    statement=r"|\mathbf{P}| = \sqrt{\mathbf{P}\cdot\mathbf{P}} = \sqrt{P_x^2 + P_y^2 + P_z^2}",
+    inputs=(Arg("P", (3,), "vector"),),
+    output=Output("norm", (), "scalar"),
+    oracle=_norm,
+    tolerance=Tolerance(
+        c=5.0,
+        condition="kappa = 1",
+        why="scaling by max|P_i| (u), squares and sum (3u), sqrt halves that and adds u, unscaling u: "
+            "about 4.5u; the scaling keeps tiny and huge vectors from underflowing or overflowing",
+        scale=lambda P: vnorm(P),
+    ),
+    notes="Accurate for every vector whose norm is representable: the squares never overflow.",
+))
+
+
+def _distance(A, B):
+    return vnorm(vsub(B, A))
+
+
+register(Formula(
+    id="euclid.distance",
+    title="Distance of two points |A, B| = |B - A|",
+    chapter=2,
+    section="example: Dist, distance of two points",
+    statement=r"|A, B| = \sqrt{(B_x - A_x)^2 + (B_y - A_y)^2 + (B_z - A_z)^2}",
+    inputs=(Arg("A", (3,), "point"), Arg("B", (3,), "point")),
+    output=Output("distance", (), "scalar"),
+    oracle=_distance,
+    tolerance=Tolerance(
+        c=6.0,
+        condition="kappa = 1",
+        why="the norm's 5u, plus u for rounding each difference B_i - A_i",
+        scale=_distance,
+    ),
+    conventions=(C.AFFINE_TYPES,),
+    errata=(Erratum(
+        key="seed-dist-parenthesis",
+        seed_says="return sqrt(a[0]-b[0])*(a[0]-b[0]) + (a[1]-b[1])*(a[1]-b[1]) + (a[2]-b[2])*(a[2]-b[2]));",
+        correct="return sqrt((a[0]-b[0])*(a[0]-b[0]) + (a[1]-b[1])*(a[1]-b[1]) + (a[2]-b[2])*(a[2]-b[2]));",
+        why="the opening parenthesis is misplaced (and the parentheses do not balance): sqrt takes only "
+            "a[0]-b[0], so the code returns sqrt(dx) dx + dy^2 + dz^2, NaN when dx < 0. The seed's "
+            "own note ('very bad') is about repetition, not this.",
+        literal="distance_seed_literal",
+    ),),
+))
+
+
+def _normalize(P):
+    n = vnorm(P)
+    return [MP.mpf(x.numerator) / x.denominator / n for x in P]
+
+
+register(Formula(
+    id="euclid.normalize",
+    title="Normalized vector P' = P / |P|",
+    chapter=2,
+    section="normalized vector",
+    statement=r"\mathbf{P}' = \mathbf{P}/|\mathbf{P}|, \quad \mathbf{P} \ne \mathbf{0}",
+    inputs=(Arg("P", (3,), "vector", NONZERO),),
+    output=Output("unit", (3,), "unit_vector"),
+    oracle=_normalize,
+    tolerance=Tolerance(
+        c=6.0,
+        condition="kappa = 1 per component",
+        why="the norm's 5u (of the scaled vector) and one division",
+        scale=lambda P: [abs(x) for x in _normalize(P)],
+    ),
+    domain=lambda P: any(x != 0 for x in P),
+    bad_input=(("P", "must be a nonzero vector"),),
+    examples=(Example({"P": [10, 0, 0]}, [1, 0, 0], "seed: P=(10,0,0), P'=(1,0,0)"),
+              Example({"P": [0, -5, 0]}, [0, -1, 0], "seed: Q=(0,-5,0), Q'=(0,-1,0)")),
+    notes="Not to be confused with the normal vector (the seed's warning). Nothing is normalised "
+          "silently anywhere else: functions that need unit vectors check them.",
+))
+
+
+def _angle(P, Q):
+    c = vcross(P, Q)
+    return MP.atan2(vnorm(c), MP.mpf(vdot(P, Q).numerator) / vdot(P, Q).denominator)
+
+
+register(Formula(
+    id="euclid.angle",
+    title="Angle between two vectors, in [0, pi]",
+    chapter=2,
+    section="how can we get the angle between two lines?",
+    statement=r"\alpha = \operatorname{atan2}(|\mathbf{P}\times\mathbf{Q}|, \mathbf{P}\cdot\mathbf{Q}) "
+              r"= \arccos\frac{\mathbf{P}\cdot\mathbf{Q}}{|\mathbf{P}||\mathbf{Q}|}",
+    inputs=(Arg("P", (3,), "vector", NONZERO), Arg("Q", (3,), "vector", NONZERO)),
+    output=Output("alpha", (), "angle"),
+    oracle=_angle,
+    tolerance=Tolerance(
+        c=16.0,
+        condition=r"absolute: kappa = (1 + alpha) / alpha. Rounding the inputs' components by u moves "
+                  r"the angle by up to about u radians, however small alpha is",
+        why="after scaling, cross and dot are each within 10u |P||Q|; atan2(y, x) moves by at most "
+            "(|x| + |y|) 10u|P||Q| / |P|^2|Q|^2 <= 10 sqrt(2) u, plus u alpha for atan2 itself",
+        scale=lambda P, Q: 1 + _angle(P, Q),
+    ),
+    conventions=(C.RADIANS, C.ANGLE_RANGE),
+    domain=lambda P, Q: any(x != 0 for x in P) and any(x != 0 for x in Q),
+    bad_input=(("P", "must be a nonzero vector"), ("Q", "must be a nonzero vector")),
+    examples=(Example({"P": [10, 0, 0], "Q": [0, -5, 0]}, MP.pi / 2,
+                      "seed: P=(10,0,0), Q=(0,-5,0): P'.Q' = 0, the angle is pi/2"),),
+    errata=(Erratum(
+        key="seed-angle-arccos",
+        seed_says="normalise P and Q, then arccos(P' . Q') gives the angle",
+        correct="atan2(|P x Q|, P . Q)",
+        why="arccos has infinite slope at +-1: a rounding of u in P'.Q' moves the angle by sqrt(2u), "
+            "so nearly parallel and antiparallel vectors lose half their digits (an angle of 1e-8 "
+            "comes out as 0 or 1.5e-8 in float64), and P'.Q' can round to just above 1, giving NaN.",
+        literal="angle_seed_arccos",
+    ),),
+))
+
+
+def perpendicular_tol(P, Q, u):
+    return 6 * Fraction(u) * vdot(vabs(P), vabs(Q))
+
+
+def _perpendicular_oracle_for(u):
+    def oracle(P, Q):
+        d = vdot(P, Q)
+        if d == 0:
+            return True
+        if abs(d) > 2 * perpendicular_tol(P, Q, u):
+            return False
+        return None  # within rounding of 0: either answer is right
+
+    return oracle
+
+
+def _perpendicular(P, Q):
+    """Exact answer where it is decided; None (either) within twice the tolerance of 0. The
+    tolerance depends on the dtype (dtype_oracle); without one, float64's."""
+    return _perpendicular_oracle_for(unit_roundoff("float64"))(P, Q)
+
+
+register(Formula(
+    id="euclid.perpendicular",
+    title="Are two vectors perpendicular? P . Q = 0, float-aware",
+    chapter=2,
+    section="why is it so important? (are the lines AB and AC perpendicular?)",
+    statement=r"\mathbf{P} \perp \mathbf{Q} \iff \mathbf{P}\cdot\mathbf{Q} = 0",
+    inputs=(Arg("P", (3,), "vector"), Arg("Q", (3,), "vector")),
+    output=Output("perpendicular", (), "bool"),
+    oracle=_perpendicular,
+    dtype_oracle=lambda dtype: _perpendicular_oracle_for(unit_roundoff(dtype)),
+    nan_policy="raise",
+    differentiable=False,
+    bad_input=(("P", "must be finite"),),
+    examples=(Example({"P": [0, 1, 1], "Q": [-1, 1, -1]}, True,
+                      "seed: A=[1,0,0], B=[1,1,1], C=[-1,1,-1]: AB and AC are perpendicular"),),
+    notes="A computed dot product of exactly perpendicular vectors is rarely exactly 0, so the test "
+          "is |P . Q| <= 6 u sum|P_i Q_i| (of the vectors scaled to max component 1): exactly "
+          "perpendicular inputs always give True; |P . Q| beyond twice that always gives False; in "
+          "between either answer is right. The zero vector is perpendicular to everything.",
+))
+
+
+def _scalar_projection(A, B):
+    d = vdot(A, B)
+    return MP.mpf(d.numerator) / d.denominator / vnorm(B)
+
+
+register(Formula(
+    id="euclid.scalar_projection",
+    title="Scalar projection of A onto B: A . B / |B|",
+    chapter=2,
+    section="vector projection / scalar projection",
+    statement=r"\operatorname{comp}_{\mathbf{B}}\mathbf{A} = \mathbf{A}\cdot\mathbf{B}/|\mathbf{B}|",
+    inputs=(Arg("A", (3,), "vector"), Arg("B", (3,), "vector", NONZERO)),
+    output=Output("length", (), "scalar"),
+    oracle=_scalar_projection,
+    tolerance=Tolerance(
+        c=10.0,
+        condition=r"kappa = \sum|A_i B_i| / |A \cdot B|",
+        why="B is normalised first (6u per component), then a dot product (3u): 9u of sum|A_i B_i|/|B|",
+        scale=lambda A, B: vdot(vabs(A), vabs(B)) / vnorm(B),
+    ),
+    domain=lambda A, B: any(x != 0 for x in B),
+    bad_input=(("B", "must be a nonzero vector"),),
+    notes="The seed names it and leaves the formula blank; this is the standard definition.",
+))
+
+
+def _vector_projection(A, B):
+    d = vdot(A, B) / vdot(B, B)
+    return vscale(d, B)
+
+
+register(Formula(
+    id="euclid.vector_projection",
+    title="Vector projection of A onto B: (A . B) B / |B|^2",
+    chapter=2,
+    section="vector projection",
+    statement=r"\operatorname{proj}_{\mathbf{B}}\mathbf{A} = (\mathbf{A}\cdot\mathbf{B})\,\mathbf{B}/|\mathbf{B}|^2",
+    inputs=(Arg("A", (3,), "vector"), Arg("B", (3,), "vector", NONZERO)),
+    output=Output("projection", (3,), "vector"),
+    oracle=_vector_projection,
+    tolerance=Tolerance(
+        c=16.0,
+        condition=r"kappa_i = (\sum_j|A_j B_j|) |B_i| / (|B|^2 |proj_i|)",
+        why="b = B/|B| (6u per component), A . b (3u + 6u of sum|A_j B_j|/|B|), times b_i (6u + u)",
+        scale=lambda A, B: [vdot(vabs(A), vabs(B)) * abs(b) / vdot(B, B) for b in B],
+    ),
+    domain=lambda A, B: any(x != 0 for x in B),
+    bad_input=(("B", "must be a nonzero vector"),),
+))
+
+
+def _cross(P, Q):
+    return vcross(P, Q)
+
+
+def _cross_scale(P, Q):
+    return [abs(P[1] * Q[2]) + abs(P[2] * Q[1]), abs(P[0] * Q[2]) + abs(P[2] * Q[0]),
+            abs(P[0] * Q[1]) + abs(P[1] * Q[0])]
+
+
+register(Formula(
+    id="euclid.cross",
+    title="Vector (cross) product P x Q",
+    chapter=2,
+    section="the vector product (cross product)",
+    statement=r"\mathbf{P}\times\mathbf{Q} = (P_yQ_z - P_zQ_y,\ -(P_xQ_z - P_zQ_x),\ P_xQ_y - P_yQ_x) = "
+              r"\begin{vmatrix} \mathbf{i} & \mathbf{j} & \mathbf{k} \\ P_x & P_y & P_z \\ Q_x & Q_y & Q_z \end{vmatrix}",
+    inputs=(Arg("P", (3,), "vector"), Arg("Q", (3,), "vector")),
+    output=Output("R", (3,), "vector"),
+    oracle=_cross,
+    tolerance=Tolerance(
+        c=2.0,
+        condition=r"kappa_i = (|P_jQ_k| + |P_kQ_j|) / |R_i| (infinite for parallel vectors)",
+        why="two products and a difference: |error| <= u|a| + u|b| + u|a - b| <= 2u (|a| + |b|)",
+        scale=_cross_scale,
+    ),
+    examples=(Example({"P": [2, -3, 1], "Q": [-2, 1, 1]}, [-4, -4, 8],
+                      "seed: (2,-3,1) x (-2,1,1) = -4i - 4j + 8k"),),
+    errata=(Erratum(
+        key="seed-cross-basis",
+        seed_says="P, Q, R = P x Q form a basis of the coordinate system",
+        correct="they form a (right-handed) basis only when P and Q are not parallel; it is orthogonal "
+                "only when moreover P is perpendicular to Q",
+        why="for parallel P, Q (or a zero vector) R = 0 and det[P, Q, R] = |P x Q|^2 = 0",
+    ),),
+    notes="The oracle expands the seed's determinant along the row (i, j, k); impl evaluates the "
+          "component form. Anticommutative: Q x P = -(P x Q) exactly, rounding included.",
+))

@@ -1,0 +1,133 @@
+"""The spec's record of one formula, and the registry of all of them.
+
+A ``Formula`` is data: where in the seed it comes from, what it states, what its inputs and
+output are, the conventions it assumes, how accurate an implementation must be (a bound
+``c * (u * scale + eta)`` per output component, see ``Tolerance``), what the seed gets wrong
+(``Erratum``), and an exact ``oracle``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from . import conventions as _conv
+
+
+@dataclass(frozen=True)
+class Arg:
+    """One input. ``shape`` is the core shape (batch dimensions lead and broadcast)."""
+
+    name: str
+    shape: tuple  # () scalar, (3,) vector, ("n", 3) a list of points, ...
+    kind: str  # point | vector | unit_vector | scalar | weights | parameter | op | ...
+    domain: str = "any finite value"
+
+
+@dataclass(frozen=True)
+class Output:
+    name: str
+    shape: tuple
+    kind: str  # point | vector | scalar | angle | bool | kind
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """Accuracy required of a float output, per component ``i``:
+
+        |computed_i - exact_i| <= c * (u * scale_i + eta)
+
+    ``u`` is the dtype's unit roundoff, ``eta`` its smallest subnormal (the absolute error an
+    underflowing operation may add). ``scale_i`` is ``|exact_i| * kappa_i``: the magnitude that
+    rounding errors are proportional to, so ``kappa = scale / |exact|`` is the condition number.
+    Writing the bound with ``scale`` keeps it finite where the exact result is 0 (kappa = inf).
+    ``c`` is a small constant from the formula's error analysis, written in ``why``.
+    """
+
+    c: float
+    condition: str  # kappa in words/LaTeX, shown by `spec show`
+    why: str  # where c comes from
+    scale: Callable[..., Any]  # exact inputs -> scale per component (mpf or Fraction)
+
+
+@dataclass(frozen=True)
+class Erratum:
+    """A place where the seed is wrong, or uses another convention than the spec's."""
+
+    key: str  # e.g. "seed-dist-parenthesis"
+    seed_says: str
+    correct: str
+    why: str
+    literal: str = ""  # name of the planted bug (tests/planted) that transcribes the seed literally
+
+
+@dataclass(frozen=True)
+class Example:
+    """A worked example: inputs, the exact expected output, and where it comes from."""
+
+    inputs: dict
+    expected: Any
+    source: str
+
+
+@dataclass(frozen=True)
+class Formula:
+    id: str
+    title: str
+    chapter: int
+    section: str  # the seed's heading this comes from
+    statement: str  # LaTeX
+    inputs: tuple
+    output: Output
+    oracle: Callable[..., Any]  # exact inputs (Fractions, nested lists) -> exact output
+    tolerance: Tolerance | None = None  # None for exact outputs (bool, kind)
+    conventions: tuple = (_conv.COLUMN_VECTORS,)
+    errata: tuple = ()
+    examples: tuple = ()
+    bad_input: tuple = ()  # (argument, rule) pairs that raise DomainError
+    nan_policy: str = "propagate"  # propagate: NaN in -> NaN out; raise: DomainError
+    differentiable: bool = True
+    notes: str = ""
+    domain: Callable[..., bool] | None = None  # exact inputs -> in the formula's float domain?
+    dtype_oracle: Callable[..., Any] | None = None  # dtype -> oracle, where the answer depends on it
+
+    def oracle_for(self, dtype) -> Callable[..., Any]:
+        return self.dtype_oracle(dtype) if self.dtype_oracle is not None else self.oracle
+
+    @property
+    def exact_output(self) -> bool:
+        return self.tolerance is None
+
+
+_REGISTRY: dict[str, Formula] = {}
+
+
+def register(formula: Formula) -> Formula:
+    if formula.id in _REGISTRY:
+        raise ValueError(f"duplicate spec ID {formula.id!r}")
+    _REGISTRY[formula.id] = formula
+    return formula
+
+
+def get(formula_id: str) -> Formula:
+    _load()
+    try:
+        return _REGISTRY[formula_id]
+    except KeyError:
+        raise KeyError(f"no spec ID {formula_id!r}; `cgconform spec list` lists them") from None
+
+
+def all_formulas() -> list[Formula]:
+    _load()
+    return sorted(_REGISTRY.values(), key=lambda f: (f.chapter, f.id))
+
+
+CHAPTERS = {
+    1: "Points and vectors: the affine space",
+    2: "The Euclidean space: dot, norm, angle, cross",
+    3: "Lines and planes",
+}
+
+
+def _load() -> None:
+    # The chapter modules register their formulas on import.
+    from . import affine, euclid, planes  # noqa: F401

@@ -1,0 +1,38 @@
+"""Planted bugs every float-valued ID gets: they show that the generic laws can fail."""
+from __future__ import annotations
+
+import numpy as np
+
+from cgconform.impl import IMPLS
+from cgconform.properties.target import ImplTarget
+
+from . import Planted
+
+
+def _impl(fid):
+    return ImplTarget("numpy")._ops()[fid]
+
+
+def nan_swallowed(fid: str) -> Planted:
+    """Sanitises its output (np.nan_to_num): a NaN input comes back as a finite answer."""
+    op = _impl(fid)
+
+    def fn(**kw):
+        return np.nan_to_num(np.asarray(op(**kw)), nan=0.0)
+
+    return Planted(f"{fid}:nan_to_num", fid, fn, (f"{fid}:nan",),
+                   "replaces NaN in the output by 0 (np.nan_to_num), hiding bad input", ("float32", "float64"))
+
+
+def float32_inside(fid: str, catches: tuple, name: str | None = None) -> Planted:
+    """Computes in float32 whatever it is given: float64 results lose half their digits."""
+    op = _impl(fid)
+
+    def fn(**kw):
+        kw32 = {k: (v.astype(np.float32) if isinstance(v, np.ndarray) and v.dtype == np.float64 else v)
+                for k, v in kw.items()}
+        out = np.asarray(op(**kw32))
+        return out.astype(np.float64) if out.dtype == np.float32 else out
+
+    return Planted(name or f"{fid}:float32_inside", fid, fn, catches,
+                   "casts float64 inputs to float32 and computes there (a classic of GPU-minded code)")

@@ -1,0 +1,2 @@
+"""Planted bugs of chapter 3 (lines and planes)."""
+PLANTED: list = []
