@@ -37,24 +37,38 @@ def cross(P, Q):
     return _cross(xp, P, Q)
 
 
+# Power-of-two rescaling (after Blue): for max|P_i| below LO the vector is multiplied by UP,
+# above HI by DOWN, so that the squares of the largest component lie where neither overflow nor
+# underflow (even flushed to zero) can cost more than u relative: LO^2 >= tiny / u. Powers of
+# two scale exactly, and division by max|P_i| is avoided (XLA computes it through a reciprocal
+# that flushes to zero near the top of the range).
+_BLUE = {  # mantissa bits -> (LO, HI, UP, DOWN)
+    53: (2.0 ** -480, 2.0 ** 500, 2.0 ** 600, 2.0 ** -600),
+    24: (2.0 ** -50, 2.0 ** 60, 2.0 ** 100, 2.0 ** -70),
+}
+
+
 def _scaled(xp, P):
-    """(P / m, m) with m = max |P_i| (1 where m is 0 or not finite, so nothing divides by 0)."""
+    """(P * f, 1 / f) with f a power of two that puts max |P_i| in [LO, HI] (f = 1 for NaN)."""
+    bits = 53 if float(xp.finfo(P.dtype).eps) == 2.0 ** -52 else 24
+    lo, hi, up, down = _BLUE[bits]
     m = xp.max(xp.abs(P), axis=-1, keepdims=True)
-    ok = (m > 0) & (m < float("inf"))
-    m = xp.where(ok, m, xp.ones_like(m))
-    return P / m, m[..., 0]
+    one = xp.ones_like(m)
+    f = xp.where(m < lo, up * one, xp.where(m > hi, down * one, one))
+    return P * f, 1 / f[..., 0]
 
 
 def _sqrt_sumsq(xp, s):
     """sqrt(sum s^2) with a gradient that stays finite at 0."""
     ss = lastdot(xp, s, s)
     pos = ss > 0
-    return xp.where(pos, xp.sqrt(xp.where(pos, ss, xp.ones_like(ss))), xp.zeros_like(ss))
+    # ss * 0 keeps a NaN a NaN (and 0 a 0) without sqrt's infinite slope at 0
+    return xp.where(pos, xp.sqrt(xp.where(pos, ss, xp.ones_like(ss))), ss * 0)
 
 
 def _norm(xp, P):
-    s, m = _scaled(xp, P)
-    return m * _sqrt_sumsq(xp, s)
+    s, inv = _scaled(xp, P)
+    return _sqrt_sumsq(xp, s) * inv
 
 
 @implements("euclid.norm")
@@ -77,7 +91,7 @@ def distance(A, B):
 def _unit(xp, P, name):
     s, _ = _scaled(xp, P)
     n = _sqrt_sumsq(xp, s)
-    safe = xp.where(n > 0, n, xp.ones_like(n))
+    safe = xp.where(n == 0, xp.ones_like(n), n)  # NaN stays NaN
     return reject(xp, n == 0, s / safe[..., None], name, "must be a nonzero vector (the zero vector has no direction)")
 
 
@@ -96,8 +110,8 @@ def angle(P, Q):
     xp, (P, Q) = asarrays(P=P, Q=Q)
     need_shape("P", P, (3,))
     need_shape("Q", Q, (3,))
-    p, mp = _scaled(xp, P)
-    q, mq = _scaled(xp, Q)
+    p, _ = _scaled(xp, P)
+    q, _ = _scaled(xp, Q)
     c = _cross(xp, p, q)
     result = xp.atan2(_norm(xp, c), lastdot(xp, p, q))
     rule = "must be a nonzero vector (no angle with the zero vector)"

@@ -5,7 +5,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from . import conventions as C
-from .exact import MP, unit_roundoff, vabs, vcross, vdot, vnorm, vscale, vsub
+from .exact import MP, to_mp, unit_roundoff, vabs, vcross, vdot, vnorm, vscale, vsub
 from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register
 
 SEC_EUCLID = "Euclidean space: |u| = sqrt(u . u)"
@@ -63,10 +63,10 @@ register(Formula(
     output=Output("norm", (), "scalar"),
     oracle=_norm,
     tolerance=Tolerance(
-        c=5.0,
+        c=3.0,
         condition="kappa = 1",
-        why="scaling by max|P_i| (u), squares and sum (3u), sqrt halves that and adds u, unscaling u: "
-            "about 4.5u; the scaling keeps tiny and huge vectors from underflowing or overflowing",
+        why="squares and sum: 3u relative; sqrt halves that and adds u: 2.5u. Rescaling by a power "
+            "of two (exact) keeps the squares of tiny and huge vectors from under- or overflowing",
         scale=lambda P: vnorm(P),
     ),
     notes="Accurate for every vector whose norm is representable: the squares never overflow.",
@@ -87,9 +87,9 @@ register(Formula(
     output=Output("distance", (), "scalar"),
     oracle=_distance,
     tolerance=Tolerance(
-        c=6.0,
+        c=4.0,
         condition="kappa = 1",
-        why="the norm's 5u, plus u for rounding each difference B_i - A_i",
+        why="the norm's 2.5u, plus u for rounding each difference B_i - A_i",
         scale=_distance,
     ),
     conventions=(C.AFFINE_TYPES,),
@@ -120,9 +120,9 @@ register(Formula(
     output=Output("unit", (3,), "unit_vector"),
     oracle=_normalize,
     tolerance=Tolerance(
-        c=6.0,
+        c=4.0,
         condition="kappa = 1 per component",
-        why="the norm's 5u (of the scaled vector) and one division",
+        why="the norm's 2.5u (of the vector rescaled by a power of two, exactly) and one division",
         scale=lambda P: [abs(x) for x in _normalize(P)],
     ),
     domain=lambda P: any(x != 0 for x in P),
@@ -219,8 +219,7 @@ register(Formula(
 
 
 def _scalar_projection(A, B):
-    d = vdot(A, B)
-    return MP.mpf(d.numerator) / d.denominator / vnorm(B)
+    return to_mp(vdot(A, B)) / vnorm(B)
 
 
 register(Formula(
@@ -233,10 +232,11 @@ register(Formula(
     output=Output("length", (), "scalar"),
     oracle=_scalar_projection,
     tolerance=Tolerance(
-        c=10.0,
+        c=8.0,
         condition=r"kappa = \sum|A_i B_i| / |A \cdot B|",
-        why="B is normalised first (6u per component), then a dot product (3u): 9u of sum|A_i B_i|/|B|",
-        scale=lambda A, B: vdot(vabs(A), vabs(B)) / vnorm(B),
+        why="B is normalised first (4u per component), then a dot product (3u): 7u of sum|A_i B_i|/|B| "
+            "to first order",
+        scale=lambda A, B: to_mp(vdot(vabs(A), vabs(B))) / vnorm(B),
     ),
     domain=lambda A, B: any(x != 0 for x in B),
     bad_input=(("B", "must be a nonzero vector"),),
@@ -259,9 +259,10 @@ register(Formula(
     output=Output("projection", (3,), "vector"),
     oracle=_vector_projection,
     tolerance=Tolerance(
-        c=16.0,
+        c=13.0,
         condition=r"kappa_i = (\sum_j|A_j B_j|) |B_i| / (|B|^2 |proj_i|)",
-        why="b = B/|B| (6u per component), A . b (3u + 6u of sum|A_j B_j|/|B|), times b_i (6u + u)",
+        why="b = B/|B| (4u per component), A . b (7u of sum|A_j B_j|/|B|), times b_i (4u + u): 12u "
+            "of sum|A_j B_j| |B_i| / |B|^2 to first order",
         scale=lambda A, B: [vdot(vabs(A), vabs(B)) * abs(b) / vdot(B, B) for b in B],
     ),
     domain=lambda A, B: any(x != 0 for x in B),
@@ -294,9 +295,15 @@ register(Formula(
         why="two products and a difference: |error| <= u|a| + u|b| + u|a - b| <= 2u (|a| + |b|)",
         scale=_cross_scale,
     ),
-    examples=(Example({"P": [2, -3, 1], "Q": [-2, 1, 1]}, [-4, -4, 8],
-                      "seed: (2,-3,1) x (-2,1,1) = -4i - 4j + 8k"),),
+    examples=(Example({"P": [2, -3, 1], "Q": [-2, 1, 1]}, [-4, -4, -4],
+                      "seed: (2,-3,1) x (-2,1,1), corrected (erratum seed-cross-example)"),),
     errata=(Erratum(
+        key="seed-cross-example",
+        seed_says="x1 x x2 for x1 = (2,-3,1), x2 = (-2,1,1): [(2)(1) - (-2)(-3)] k = ... = -4i - 4j + 8k",
+        correct="-4i - 4j - 4k: (2)(1) - (-2)(-3) = 2 - 6 = -4",
+        why="the seed's own bracket evaluates to -4; (-4,-4,8) is not even perpendicular to x1: "
+            "(-4,-4,8) . (2,-3,1) = 12",
+    ), Erratum(
         key="seed-cross-basis",
         seed_says="P, Q, R = P x Q form a basis of the coordinate system",
         correct="they form a (right-handed) basis only when P and Q are not parallel; it is orthogonal "
