@@ -11,7 +11,7 @@ from cgconform.spec.exact import to_fraction, unit_roundoff
 
 from .accuracy import accuracy_law, call_in_domain, eta_for, examples_law, nan_law, rejects_law
 from .law import OutOfDomain, Violation, law
-from .strategies import case, cast, floats, parameters, scalars, vectors
+from .strategies import case, cast, floats, pairs, parameters, scalars, vectors
 
 V = vectors
 
@@ -188,7 +188,8 @@ def _frame_independent(target, c):
 # --- midpoint, interpolation, the parametric line ------------------------------------------
 
 def _two_points(dtype):
-    return case(A=V(dtype), B=V(dtype))
+    """Independent points, and pairs from strategies.pairs: B near A, near -A, parallel."""
+    return st.one_of(case(A=V(dtype), B=V(dtype)), pairs(dtype).map(lambda ab: {"A": ab[0], "B": ab[1]}))
 
 
 def _huge_points(dtype):
@@ -220,9 +221,11 @@ def _midpoint_is_combination(target, c):
     if not np.all(np.isfinite(comb)):
         raise OutOfDomain("the combination overflows")
     u = unit_roundoff(A.dtype)
-    bound = u * (np.abs(m) + 2 * (np.abs(A) + np.abs(B)).astype(np.float64)) + 2 * eta_for(target, A.dtype)
+    # midpoint: u |C| + eta; the combination: 2u (|A|/2 + |B|/2) + eta (n = 2 terms)
+    bound = u * (np.abs(comb) + np.abs(A.astype(np.float64)) + np.abs(B.astype(np.float64))) * (1 + 4 * u) \
+        + 2 * eta_for(target, A.dtype)
     err = np.abs(m - comb)
-    if np.any(err > bound):
+    if not np.all(np.isfinite(m)) or np.any(err > bound):
         raise Violation(f"midpoint {m.tolist()} vs combination {comb.tolist()}", float(np.max(err / bound)))
     return float(np.max(err / bound))
 

@@ -13,7 +13,7 @@ from cgconform.spec import get
 
 from .accuracy import accuracy_law, call_in_domain, eta_for, examples_law, nan_law, rejects_law
 from .law import OutOfDomain, Violation, law
-from .strategies import case, cast, floats, magnitudes, nonzero_vectors, pairs, vectors
+from .strategies import case, cast, full_mantissas, nonzero_vectors, pairs, vectors
 
 V = vectors
 
@@ -228,7 +228,7 @@ def _exactly_perpendicular(dtype):
     """P . Q = 0 exactly, yet the float products round, so a computed P . Q is not 0:
     P = (p1, 2^i, 2^j), Q = (q1, -fl(p1 q1) / 2^i, (fl(p1 q1) - p1 q1) / 2^j); the product's
     rounding error is itself a float (no underflow here), and so is every Q component."""
-    def build(p1, q1, i, j, perm):
+    def build(p1, q1, i, j, perm, shift):
         p1, q1 = float(cast(dtype, p1)), float(cast(dtype, q1))
         prod = float(cast(dtype, p1 * q1)) if dtype == np.float32 else p1 * q1
         exact_err = Fraction(prod) - Fraction(p1) * Fraction(q1)
@@ -236,10 +236,15 @@ def _exactly_perpendicular(dtype):
         Q = [q1, float(-Fraction(prod) / Fraction(2) ** i), float(exact_err / Fraction(2) ** j)]
         if float(cast(dtype, Q[2])) != float(exact_err / Fraction(2) ** j):
             return None
-        return {"P": cast(dtype, [P[k] for k in perm]), "Q": cast(dtype, [Q[k] for k in perm])}
+        # scaling P by 2^shift is exact and keeps P . Q = 0
+        return {"P": cast(dtype, [math.ldexp(P[k], shift) for k in perm]), "Q": cast(dtype, [Q[k] for k in perm])}
 
-    return st.builds(build, floats(dtype, 1.0, 1e3), floats(dtype, 1.0, 1e3), st.integers(-6, 6),
-                     st.integers(-6, 6), st.permutations([0, 1, 2])).filter(lambda c: c is not None)
+    # sums run left to right, so the rounding error term is put last most of the time (summed
+    # earlier, it is absorbed and the computed dot product is exactly 0)
+    order = st.one_of(st.sampled_from([[0, 1, 2], [1, 0, 2]]), st.permutations([0, 1, 2]))
+    wide = 60 if np.dtype(dtype) == np.float32 else 400
+    return st.builds(build, full_mantissas(dtype), full_mantissas(dtype), st.integers(-6, 6),
+                     st.integers(-6, 6), order, st.integers(-wide, wide)).filter(lambda c: c is not None)
 
 
 def _perpendicular_cases(dtype):

@@ -53,6 +53,19 @@ def magnitudes(dtype):
     return st.one_of(st.just(0), st.integers(-8, 8), st.integers(lo + 30, hi - 2)).map(lambda e: 2.0 ** e)
 
 
+def extreme_magnitudes(dtype):
+    """A power of two whose square under- or overflows: where naive sums of squares break."""
+    lo, hi = _exp_range(dtype)
+    return st.one_of(st.integers(lo + 30, lo // 2 - 2), st.integers(hi // 2 + 1, hi - 2)).map(lambda e: 2.0 ** e)
+
+
+def full_mantissas(dtype, lo_exp=0, hi_exp=10):
+    """Floats with every mantissa bit random (products of two of them almost always round)."""
+    p = 24 if np.dtype(dtype) == np.float32 else 53
+    return st.builds(lambda m, e: math.ldexp(m, e - p + 1), st.integers(2 ** (p - 1), 2 ** p - 1),
+                     st.integers(lo_exp, hi_exp))
+
+
 def arrays(dtype, shape, elements=None):
     n = int(np.prod(shape)) if shape else 1
     elements = floats(dtype) if elements is None else elements
@@ -77,7 +90,9 @@ def vectors(dtype, n=3):
     in_plane = st.builds(lambda v, i: _zero(v, i), generic, st.integers(0, n - 1))
     scaled = st.builds(lambda v, m: cast(dtype, v.astype(np.float64) * m),
                        arrays(dtype, (n,), floats(dtype, -4.0, 4.0)), magnitudes(dtype))
-    return st.one_of(generic, axis, near_axis, in_plane, scaled).filter(lambda v: np.all(np.isfinite(v)))
+    extreme = st.builds(lambda v, m: cast(dtype, v.astype(np.float64) * m),
+                        arrays(dtype, (n,), floats(dtype, -4.0, 4.0)), extreme_magnitudes(dtype))
+    return st.one_of(generic, axis, near_axis, in_plane, scaled, extreme).filter(lambda v: np.all(np.isfinite(v)))
 
 
 def _zero(v, i):
