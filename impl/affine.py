@@ -62,7 +62,7 @@ def affine_combination(weights, points):
     need_shape("points", pts, (None, 3))
     need_shape("weights", w, (None,))
     if w.shape[-1] != pts.shape[-2]:
-        raise DomainError("points", f"must have as many points ({pts.shape[-2]}) as weights ({w.shape[-1]})")
+        raise DomainError("weights", f"must have one weight per point: {w.shape[-1]} weights, {pts.shape[-2]} points")
     result = xp.sum(w[..., None] * pts, axis=-2)
     is_point, is_vector = _weight_sum_kind(xp, w)
     finite = xp.all(w == w, axis=-1)  # NaN weights propagate instead of raising

@@ -35,6 +35,17 @@ def _f64(x):
     return np.asarray(x, dtype=np.float64)
 
 
+def _check_exact(err: Fraction, bound: Fraction, what: str) -> float:
+    """err <= bound for exact (Fraction) values, whatever their size."""
+    if bound == 0:
+        bound = Fraction(1, 10 ** 400)
+    ratio = err / bound
+    if ratio > 1:
+        raise Violation(f"{what}: error {float(X.to_mp(err)):.3g} above the bound {float(X.to_mp(bound)):.3g}",
+                        float(X.to_mp(ratio)))
+    return float(ratio)
+
+
 def _check(err, bound, what):
     """err <= bound componentwise, else Violation; returns the worst ratio."""
     err, bound = np.atleast_1d(_f64(err)), np.atleast_1d(_f64(bound))
@@ -305,7 +316,7 @@ def _residual_perp(target, c):
     u, eta = X.unit_roundoff(A.dtype), eta_for(target, A.dtype)
     scale = f.tolerance.scale(**ex)
     bound = sum((f.tolerance.c * (u * X.to_fraction(s) + Fraction(eta)) * abs(b) for s, b in zip(scale, ex["B"])), Fraction(0))
-    return _check(float(r), float(bound) * (1 + 1e-12) + 1e-300, "(A - proj_B A) . B")
+    return _check_exact(r, bound, "(A - proj_B A) . B")
 
 
 # --- cross product ---------------------------------------------------------------------------
@@ -347,7 +358,7 @@ def _orthogonal(target, c):
         v = ex[name]
         err = abs(X.vdot(v, R))
         bound = sum((abs(a) * b for a, b in zip(v, bounds)), Fraction(0))
-        worst = max(worst, _check(float(err), float(bound) + 1e-300, f"{name} . (P x Q)"))
+        worst = max(worst, _check_exact(err, bound, f"{name} . (P x Q)"))
     return worst
 
 

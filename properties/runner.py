@@ -9,6 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from hypothesis import HealthCheck, Phase, Verbosity, given, reject, seed as hseed, settings
 
+from .accuracy import skip_if_flushed
 from .law import Law, OutOfDomain, Violation
 from .target import Target
 
@@ -69,7 +70,12 @@ def replay_command(law: Law, target: Target, case: dict) -> str:
 
 
 def run_once(law: Law, target: Target, case: dict):
-    """One case; returns (ratio or None). Raises Violation, OutOfDomain or the target's error."""
+    """One case; returns (ratio or None). Raises Violation, OutOfDomain or the target's error.
+
+    On a target that flushes subnormals to zero (FTZ/DAZ), cases with subnormal inputs are not
+    checked: such hardware reads them as 0, which IEEE laws cannot allow for. They are counted
+    and reported, never silently dropped."""
+    skip_if_flushed(target, case)
     return law.check(target, case)
 
 
@@ -111,12 +117,13 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
     if dtype not in law.dtypes:
         res.status, res.message = "skip", f"law is for {', '.join(law.dtypes)}"
         return res
-    state = {"worst": None, "n": 0, "fail": None}
+    state = {"worst": None, "n": 0, "fail": None, "flushed": 0}
 
     def one(case):
         try:
             r = run_once(law, target, case)
-        except OutOfDomain:
+        except OutOfDomain as e:
+            state["flushed"] += "flushes subnormals" in str(e)
             return False
         except Violation as v:
             state["fail"] = (case, str(v), v.ratio)
@@ -144,6 +151,8 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
         return res
     res.examples = state["n"]
     res.worst = state["worst"]
+    if state["flushed"]:
+        res.message = f"{state['flushed']} cases with subnormal inputs not checked: the target flushes subnormals"
     if res.examples < MIN_VALID and law.strategy is not None:
         res.status = "error"
         res.message = f"only {res.examples} in-domain cases: the law's strategy misses its domain"

@@ -150,11 +150,12 @@ register(Formula(
     output=Output("alpha", (), "angle"),
     oracle=_angle,
     tolerance=Tolerance(
-        c=16.0,
+        c=8.0,
         condition=r"absolute: kappa = (1 + alpha) / alpha. Rounding the inputs' components by u moves "
                   r"the angle by up to about u radians, however small alpha is",
-        why="after scaling, cross and dot are each within 10u |P||Q|; atan2(y, x) moves by at most "
-            "(|x| + |y|) 10u|P||Q| / |P|^2|Q|^2 <= 10 sqrt(2) u, plus u alpha for atan2 itself",
+        why="the vectors are rescaled by powers of two (exactly); then y = |P x Q| is within "
+            "(2 sqrt 2 + 2.5) u |P||Q| and x = P . Q within 3u |P||Q|, so atan2(y, x) moves by at most "
+            "(|x| 5.4u + |y| 3u) |P||Q| / (|P|^2 |Q|^2) <= 6.2u; atan2's own rounding adds about u alpha",
         scale=lambda P, Q: 1 + _angle(P, Q),
     ),
     conventions=(C.RADIANS, C.ANGLE_RANGE),

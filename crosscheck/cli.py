@@ -1,0 +1,279 @@
+"""The `cgconform` command."""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+EXIT_OK, EXIT_VIOLATION, EXIT_USAGE = 0, 1, 2
+
+
+def _err(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+# --- spec -------------------------------------------------------------------------------------
+
+def cmd_spec_list(args) -> int:
+    from cgconform.spec import CHAPTERS, all_formulas
+
+    chapter = None
+    for f in all_formulas():
+        if f.chapter != chapter:
+            chapter = f.chapter
+            print(f"\nChapter {chapter}: {CHAPTERS.get(chapter, '')}")
+        print(f"  {f.id:28} {f.title}")
+    return EXIT_OK
+
+
+def _wrap(text: str, indent: str = "    ") -> str:
+    return textwrap.fill(text, width=100, initial_indent=indent, subsequent_indent=indent)
+
+
+def cmd_spec_show(args) -> int:
+    from cgconform.impl import IMPLS
+    from cgconform.properties import all_laws
+    from cgconform.spec import get
+
+    try:
+        f = get(args.id)
+    except KeyError as e:
+        _err(str(e.args[0]))
+        return EXIT_USAGE
+    out = [f"{f.id}: {f.title}", f"  chapter {f.chapter}, seed section: {f.section}", "",
+           "  statement:", f"    {f.statement}", "", "  inputs:"]
+    for a in f.inputs:
+        shape = "(..., " + ", ".join(map(str, a.shape)) + ")" if a.shape else "(...)"
+        out.append(f"    {a.name:10} {a.kind:12} {shape:14} {a.domain}")
+    out += [f"  output: {f.output.name} ({f.output.kind})", "", "  conventions:"]
+    out += [f"    - {c}" for c in f.conventions]
+    out.append("")
+    if f.tolerance:
+        t = f.tolerance
+        out += ["  accuracy: |computed - exact| <= c (u scale + eta) per component",
+                f"    c = {t.c}", _wrap(f"condition: {t.condition}"), _wrap(f"why c: {t.why}")]
+    else:
+        out.append("  accuracy: exact (the oracle's answer; None where either answer is right)")
+    out.append(f"  NaN input: {'NaN output' if f.nan_policy == 'propagate' else 'DomainError'}")
+    if f.bad_input:
+        out.append("  bad input (DomainError):")
+        out += [f"    {arg}: {rule}" for arg, rule in f.bad_input]
+    if f.examples:
+        out.append("  worked examples:")
+        out += [_wrap(f"{e.inputs} -> {e.expected}   [{e.source}]") for e in f.examples]
+    if f.errata:
+        out.append("  errata (where the seed is wrong or uses another convention):")
+        for e in f.errata:
+            out += [f"    [{e.key}]", _wrap(f"seed says: {e.seed_says}", "      "),
+                    _wrap(f"right: {e.correct}", "      "), _wrap(f"why: {e.why}", "      ")]
+            if e.literal:
+                out.append(f"      the seed's version, planted: tests/planted ({e.literal})")
+    if f.notes:
+        out += ["  notes:", _wrap(f.notes)]
+    impl = IMPLS.get(f.id)
+    where = getattr(impl, "__module__", None) or (impl[0].__module__ if isinstance(impl, tuple) else "?")
+    out += ["", f"  impl: {where}.{getattr(impl, '__name__', 'Point/Vector')}" if impl else "  impl: none",
+            "  laws:"]
+    out += [f"    {l.name:50} {l.doc}" for l in all_laws() if f.id in l.ids]
+    print("\n".join(out))
+    return EXIT_OK
+
+
+def cmd_spec_coverage(args) -> int:
+    from .coverage import coverage, uncaught_laws
+
+    ids = set(args.id) if args.id else None
+
+    def progress(i, n, name):
+        if not args.quiet:
+            _err(f"[{i + 1:3}/{n}] planted bug {name}")
+
+    rows = coverage(ids, run_planted=not args.declared, progress=progress)
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    else:
+        print(f"{'id':28} {'impl':5} {'laws':>4} {'planted caught':>14}  errata")
+        for r in rows:
+            print(f"{r['id']:28} {'yes' if r['impl'] else 'NO':5} {len(r['properties']):4} "
+                  f"{len(r['planted']):14}  {', '.join(r['errata'])}")
+        missing = [r["id"] for r in rows if not (r["impl"] and r["properties"] and r["planted"])]
+        lone = uncaught_laws(rows) if not args.declared else []
+        if missing:
+            print("\nincomplete (no impl, no law or no caught planted bug): " + ", ".join(missing))
+        if lone:
+            print("\nlaws no planted bug was shown to catch: " + ", ".join(lone))
+    bad = any(not (r["impl"] and r["properties"] and r["planted"]) for r in rows)
+    return EXIT_VIOLATION if bad else EXIT_OK
+
+
+# --- run, replay, targets ------------------------------------------------------------------
+
+def _impl_targets(backends):
+    from cgconform.properties import ImplTarget
+
+    targets, skipped = [], []
+    for b in backends:
+        try:
+            targets.append(ImplTarget(b))
+        except ImportError as e:
+            skipped.append((f"impl-{b}", f"{b} is not installed ({e})"))
+    return targets, skipped
+
+
+def cmd_targets(args) -> int:
+    from cgconform.properties import BACKENDS
+
+    targets, skipped = _impl_targets(BACKENDS)
+    rows = [{"name": t.name, "version": t.version, "status": "available", "conventions": t.conventions,
+             "flushes_subnormals": t.flushes_subnormals, "ids": sorted(t._ops())} for t in targets]
+    rows += [{"name": n, "status": "skipped", "reason": why} for n, why in skipped]
+    if args.json:
+        print(json.dumps(rows, indent=1))
+    else:
+        for r in rows:
+            if r["status"] == "available":
+                ftz = ", flushes subnormals to zero" if r["flushes_subnormals"] else ""
+                print(f"{r['name']:12} {r['version']:12} {len(r['ids'])} spec IDs{ftz}")
+            else:
+                print(f"{r['name']:12} skipped: {r['reason']}")
+    return EXIT_OK
+
+
+def cmd_run(args) -> int:
+    from cgconform.properties import BACKENDS, DTYPES, all_laws, run_law
+
+    from .report import summary_markdown, summary_table
+
+    backends = args.backend or list(BACKENDS)
+    targets, skipped = _impl_targets(backends)
+    for name, why in skipped:
+        _err(f"skip {name}: {why}")
+    laws = [l for l in all_laws() if not args.id or any(i in args.id for i in l.ids)]
+    results = []
+    t0 = time.time()
+    for t in targets:
+        for dtype in DTYPES:
+            t1 = time.time()
+            n_fail = 0
+            for i, law in enumerate(laws):
+                if not args.quiet and sys.stderr.isatty():
+                    print(f"\r{t.name} {dtype}: {i + 1}/{len(laws)} {law.name:60}", end="", file=sys.stderr, flush=True)
+                r = run_law(law, t, dtype, args.profile, args.seed)
+                n_fail += r.status in ("fail", "error")
+                results.append(r)
+            if not args.quiet:
+                if sys.stderr.isatty():
+                    print("\r" + " " * 100 + "\r", end="", file=sys.stderr)
+                _err(f"{t.name:11} {dtype}: {len(laws)} laws, {n_fail} failing, {time.time() - t1:.1f}s")
+    table = summary_table(results, targets)
+    print(table)
+    report = {"profile": args.profile, "seed": args.seed, "seconds": round(time.time() - t0, 1),
+              "targets": [{"name": t.name, "version": t.version, "flushes_subnormals": t.flushes_subnormals,
+                           "results": [r.to_json() for r in results if r.target == t.name]} for t in targets],
+              "skipped": [{"name": n, "reason": why} for n, why in skipped]}
+    out = Path(args.report)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "run.json").write_text(json.dumps(report, indent=1))
+    (out / "run.md").write_text(summary_markdown(results, targets, report))
+    _err(f"report: {out / 'run.md'}, {out / 'run.json'}")
+    return EXIT_VIOLATION if any(r.status in ("fail", "error") for r in results) else EXIT_OK
+
+
+def _target_by_name(name: str):
+    from cgconform.properties import BACKENDS, ImplTarget
+
+    for b in BACKENDS:
+        if name == f"impl-{b}":
+            return ImplTarget(b)
+    raise KeyError(f"unknown target {name!r}; known: " + ", ".join(f"impl-{b}" for b in BACKENDS))
+
+
+def cmd_replay(args) -> int:
+    from cgconform.properties import OutOfDomain, Violation, get_law
+    from cgconform.properties.runner import case_from_json
+
+    try:
+        law = get_law(args.law)
+        target = _target_by_name(args.target)
+        case = case_from_json(json.loads(args.case))
+    except (KeyError, ValueError) as e:
+        _err(f"cgconform replay: {e}")
+        return EXIT_USAGE
+    try:
+        r = law.check(target, case)
+    except OutOfDomain as e:
+        print(f"out of the law's domain: {e}")
+        return EXIT_OK
+    except Violation as v:
+        print(f"FAIL {law.name} on {target.name}: {v}")
+        return EXIT_VIOLATION
+    except Exception as e:  # the target crashed on this input: that is the finding
+        print(f"FAIL {law.name} on {target.name}: {type(e).__name__}: {e}")
+        return EXIT_VIOLATION
+    print(f"pass {law.name} on {target.name}" + (f": {r:.3g} x bound" if r is not None else ""))
+    return EXIT_OK
+
+
+def cmd_laws(args) -> int:
+    from cgconform.properties import all_laws
+
+    for l in all_laws():
+        print(f"{l.name:50} {l.doc}")
+    return EXIT_OK
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="cgconform", description="Verification and fuzz suite for 3D graphics math.")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    sp = sub.add_parser("spec", help="the spec: formulas, conventions, errata, coverage")
+    ssub = sp.add_subparsers(dest="spec_command", required=True)
+    ssub.add_parser("list", help="every spec ID by chapter").set_defaults(fn=cmd_spec_list)
+    show = ssub.add_parser("show", help="one formula: statement, domain, bound, errata, laws")
+    show.add_argument("id")
+    show.set_defaults(fn=cmd_spec_show)
+    cov = ssub.add_parser("coverage", help="impl, laws and caught planted bugs per ID (runs the planted bugs)")
+    cov.add_argument("--json", action="store_true")
+    cov.add_argument("--id", action="append", help="only this ID (repeatable)")
+    cov.add_argument("--declared", action="store_true", help="list declared planted bugs without running them")
+    cov.add_argument("--quiet", action="store_true")
+    cov.set_defaults(fn=cmd_spec_coverage)
+
+    run = sub.add_parser("run", help="run every law on impl on every backend and dtype; summary and report/")
+    run.add_argument("--profile", choices=["quick", "default", "thorough"], default="default")
+    run.add_argument("--seed", type=int, default=None, help="random instead of derandomised, with this seed")
+    run.add_argument("--backend", action="append", choices=["numpy", "jax", "torch"])
+    run.add_argument("--id", action="append", help="only laws of this ID (repeatable)")
+    run.add_argument("--report", default="report", help="folder for run.md and run.json")
+    run.add_argument("--quiet", action="store_true")
+    run.set_defaults(fn=cmd_run)
+
+    rp = sub.add_parser("replay", help="re-run one law on one case (the command a failure prints)")
+    rp.add_argument("law")
+    rp.add_argument("--target", required=True)
+    rp.add_argument("--case", required=True, help="the case as JSON")
+    rp.set_defaults(fn=cmd_replay)
+
+    tg = sub.add_parser("targets", help="what can be checked: backends, versions")
+    tg.add_argument("--json", action="store_true")
+    tg.set_defaults(fn=cmd_targets)
+
+    sub.add_parser("laws", help="every law").set_defaults(fn=cmd_laws)
+    return p
+
+
+def main(argv=None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return args.fn(args)
+    except KeyboardInterrupt:
+        return EXIT_USAGE
+    except BrokenPipeError:
+        return EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,130 @@
+"""impl on numpy, jax and torch: batched over leading dimensions, jit-able, differentiable, and
+accurate under jit too."""
+import numpy as np
+import pytest
+
+from cgconform.impl import IMPLS
+from cgconform.properties import BACKENDS, ImplTarget
+from cgconform.properties.accuracy import measure
+from cgconform.properties.target import backend_module, to_backend, from_backend
+from cgconform.spec import all_formulas
+from cgconform.spec import exact as X
+
+from .samples import sample
+
+ARRAY_IDS = [f for f in all_formulas() if not (f.output.kind == "kind")]
+DIFF_IDS = [f for f in ARRAY_IDS if f.differentiable]
+
+
+def _backend(name):
+    try:
+        return backend_module(name)
+    except ImportError as e:
+        pytest.skip(f"{name} not installed: {e}")
+
+
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("formula", ARRAY_IDS, ids=lambda f: f.id)
+def test_batched_equals_one_by_one(formula, backend):
+    """A (2, 3)-batch gives, element by element, what each case alone gives (bit for bit)."""
+    _backend(backend)
+    t = ImplTarget(backend)
+    rng = np.random.default_rng(7)
+    batch = sample(formula, rng, (2, 3))
+    out = np.asarray(t.call(formula.id, **batch))
+    assert out.shape[:2] == (2, 3)
+    for i in range(2):
+        for j in range(3):
+            one = np.asarray(t.call(formula.id, **{k: v[i, j] for k, v in batch.items()}))
+            np.testing.assert_array_equal(out[i, j], one)
+
+
+@pytest.mark.parametrize("dtype", [np.float32, np.float64])
+@pytest.mark.parametrize("backend", BACKENDS)
+@pytest.mark.parametrize("formula", ARRAY_IDS, ids=lambda f: f.id)
+def test_dtype_preserved(formula, backend, dtype):
+    _backend(backend)
+    rng = np.random.default_rng(1)
+    case = {k: v.astype(dtype) for k, v in sample(formula, rng).items()}
+    out = ImplTarget(backend).call(formula.id, **case)
+    if formula.output.kind != "bool":
+        assert out.dtype == dtype
+
+
+def _exact_gradient(formula, case, weights):
+    """d/dx of sum(w * f(x)) by central differences on the exact oracle: rational steps h = 1e-25
+    keep polynomial oracles exact and the others at 60 digits, so the difference quotient is
+    right to about 30 digits."""
+    from fractions import Fraction
+
+    h = Fraction(1, 10 ** 25)
+    grads = {}
+    for name, v in case.items():
+        g = np.zeros(v.shape)
+        for idx in np.ndindex(v.shape):
+            vals = []
+            for sgn in (1, -1):
+                ex = {k: X.fractions_of(val) for k, val in case.items()}
+                cell = ex[name]
+                for i in idx[:-1]:
+                    cell = cell[i]
+                if v.ndim == 0:
+                    ex[name] = ex[name] + sgn * h
+                else:
+                    cell[idx[-1]] = cell[idx[-1]] + sgn * h
+                out = formula.oracle(**ex)
+                flat = out if isinstance(out, list) else [out]
+                vals.append(sum(X.to_mp(w) * X.to_mp(o) for w, o in zip(weights, flat)))
+            g[idx] = float((vals[0] - vals[1]) / (2 * h))
+        grads[name] = g
+    return grads
+
+
+@pytest.mark.parametrize("backend", ["jax", "torch"])
+@pytest.mark.parametrize("formula", DIFF_IDS, ids=lambda f: f.id)
+def test_gradient_matches_oracle(formula, backend):
+    """Autodiff gradients (float64) agree with the oracle's derivative at generic points.
+
+    Tolerance: autodiff of an expression of k rounded operations is within about k u of the
+    exact derivative, relative to the gradient's size; k <= 64 for every formula here."""
+    mod = _backend(backend)
+    rng = np.random.default_rng(3)
+    case = sample(formula, rng)
+    fn = IMPLS[formula.id]
+    out_shape = np.asarray(fn(**case)).shape
+    w = rng.uniform(0.5, 1.5, out_shape)
+    exact = _exact_gradient(formula, case, w.reshape(-1).tolist())
+    names = list(case)
+    if backend == "jax":
+        import jax
+
+        def f(*args):
+            return (mod.asarray(w) * fn(**dict(zip(names, args)))).sum()
+
+        got = jax.grad(f, argnums=tuple(range(len(names))))(*[mod.asarray(case[n]) for n in names])
+        got = {n: np.asarray(g) for n, g in zip(names, got)}
+    else:
+        torch = mod
+        args = {n: torch.tensor(case[n], requires_grad=True) for n in names}
+        (torch.tensor(w) * fn(**args)).sum().backward()
+        got = {n: args[n].grad.numpy() for n in names}
+    u = 2.0 ** -53
+    for n in names:
+        assert np.all(np.isfinite(got[n])), (n, got[n])
+        scale = max(1.0, float(np.max(np.abs(exact[n]))))
+        np.testing.assert_allclose(got[n], exact[n], rtol=0, atol=64 * u * scale, err_msg=n)
+
+
+@pytest.mark.parametrize("formula", ARRAY_IDS, ids=lambda f: f.id)
+def test_jit_is_accurate(formula):
+    """Under jax.jit (where XLA may fuse and contract) the answer still meets the spec's bound."""
+    jnp = _backend("jax")
+    import jax
+
+    rng = np.random.default_rng(5)
+    case = sample(formula, rng)
+    fn = IMPLS[formula.id]
+    names = list(case)
+    jitted = jax.jit(lambda *a: fn(**dict(zip(names, a))))
+    got = np.asarray(jitted(*[jnp.asarray(case[n]) for n in names]))
+    assert measure(formula, case, got) <= 1

@@ -1,0 +1,52 @@
+"""Coverage: every spec ID has an impl, at least one law, and a planted bug that a law catches;
+every law is shown to catch at least one planted bug (test_planted runs them all)."""
+import json
+import subprocess
+import sys
+
+from cgconform.impl import IMPLS
+from cgconform.properties import all_laws
+from cgconform.spec import all_formulas
+
+from .planted import all_planted
+
+
+def test_every_id_has_impl_law_and_planted_bug():
+    laws = all_laws()
+    planted = all_planted()
+    for f in all_formulas():
+        assert f.id in IMPLS, f"{f.id} has no impl"
+        mine = [l.name for l in laws if f.id in l.ids]
+        assert mine, f"{f.id} has no law"
+        assert any(p.id == f.id and set(p.catches) & set(mine) for p in planted), f"{f.id} has no planted bug"
+
+
+def test_every_law_has_a_planted_bug():
+    named = {law for p in all_planted() for law in p.catches}
+    lonely = [l.name for l in all_laws() if l.name not in named]
+    assert not lonely, f"laws with no planted bug to show they can fail: {lonely}"
+
+
+def test_every_impl_is_in_the_spec():
+    ids = {f.id for f in all_formulas()}
+    assert set(IMPLS) <= ids, set(IMPLS) - ids
+
+
+def test_chapters_1_to_3_are_covered():
+    chapters = {f.chapter for f in all_formulas()}
+    assert {1, 2, 3} <= chapters
+
+
+def test_coverage_command_json():
+    """The CLI runs the planted bugs live; one ID keeps this quick."""
+    out = subprocess.run([sys.executable, "-m", "cgconform.crosscheck.cli", "spec", "coverage", "--json",
+                          "--quiet", "--id", "euclid.cross"], capture_output=True, text=True, check=True)
+    rows = json.loads(out.stdout)
+    assert [r["id"] for r in rows] == ["euclid.cross"]
+    row = rows[0]
+    for key in ("id", "chapter", "impl", "properties", "planted"):
+        assert key in row
+    assert row["impl"] is True and row["chapter"] == 2
+    assert "euclid.cross:right_handed" in row["properties"]
+    assert "cross_reversed" in row["planted"]
+    assert "euclid.cross:right_handed" in row["planted_caught_by"]["cross_reversed"]
