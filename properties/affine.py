@@ -198,7 +198,13 @@ def _huge_points(dtype):
     return [{"A": cast(dtype, [big, -big, big]), "B": cast(dtype, [big / 2, -big / 1.5, big])}]
 
 
-accuracy_law("affine.midpoint", _two_points, fixed=_huge_points)
+def _midpoint_edges(dtype):
+    """Huge coordinates, and B close to -A (the midpoint is small and B - A is large)."""
+    A = cast(dtype, [1e6 + 1 / 3, -7e5 - 0.1, 3.3e6])
+    return _huge_points(dtype) + [{"A": A, "B": cast(dtype, -A.astype(np.float64) * (1 + 2.0 ** -10))}]
+
+
+accuracy_law("affine.midpoint", _two_points, fixed=_midpoint_edges)
 nan_law("affine.midpoint", _two_points)
 
 

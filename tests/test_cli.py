@@ -72,3 +72,22 @@ def test_targets_reports_versions():
 def test_usage_error_exits_2():
     r = cg("run", "--profile", "nonsense", check=False)
     assert r.returncode == 2
+
+
+def test_missing_backend_is_skipped_with_a_reason(monkeypatch, tmp_path, capsys):
+    """An optional library that is not installed is skipped, never a crash."""
+    import cgconform.properties.target as T
+    from cgconform.crosscheck import cli
+
+    real = T.backend_module
+
+    def fake(name):
+        if name == "torch":
+            raise ImportError("No module named 'torch'")
+        return real(name)
+
+    monkeypatch.setattr(T, "backend_module", fake)
+    code = cli.main(["run", "--profile", "quick", "--backend", "torch", "--backend", "numpy", "--id", "euclid.dot",
+                     "--report", str(tmp_path), "--quiet"])
+    err = capsys.readouterr().err
+    assert code == 0 and "skip impl-torch" in err and "not installed" in err
