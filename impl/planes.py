@@ -10,7 +10,7 @@ from cgconform.spec.errors import DomainError
 from cgconform.spec.planes import contains_tolerance, convex_tolerance, unit_check_tolerance, unit_rule
 
 from .core import asarrays, implements, is_traced, lastdot, need_shape, reject, unit_roundoff
-from .euclid import _cross, _norm, _scaled
+from .euclid import _cross, _norm
 
 __all__ = ["plane_point", "plane_residual", "plane_contains", "line_explicit", "polygon_convex",
            "mirror_about_normal", "reflect", "plane_point_distance", "line_point_distance"]
@@ -47,6 +47,28 @@ def _overflowed(xp, d, a, b):
     return xp.isinf(d) & xp.isfinite(a) & xp.isfinite(b)
 
 
+def _binade_steps(dtype_bits):
+    # powers of two whose greedy sums reach every exponent of the format (2^k stays normal)
+    return (512, 512, 256, 128, 64, 32, 16, 8, 4, 2, 1) if dtype_bits == 53 else (64, 64, 32, 16, 8, 4, 2, 1)
+
+
+def _to_binade(xp, P):
+    """P * 2^-E per row (last axis), E chosen so that max|P_i| 2^-E lies in [1, 2): exact, as only
+    powers of two multiply, found by a binary search on the exponent (no division: XLA divides
+    through a reciprocal that flushes to zero near the top of the range). Rows that are 0 or not
+    finite stay as they are. For the predicates, whose answers only need directions and whose
+    underflow allowance is tiny * max|P_i| (spec.planes)."""
+    bits = 53 if float(xp.finfo(P.dtype).eps) == 2.0 ** -52 else 24
+    m = xp.max(xp.abs(P), axis=-1, keepdims=True)
+    for k in _binade_steps(bits):
+        down = m >= 2.0 ** k
+        up = m < 2.0 ** (1 - k)
+        f = xp.where(down, 2.0 ** -k * xp.ones_like(m), xp.where(up & (m > 0), 2.0 ** k * xp.ones_like(m),
+                                                                  xp.ones_like(m)))
+        P, m = P * f, m * f
+    return P
+
+
 def _offset(xp, X, A, n):
     """(X - A) . n as a sum of terms (X_i - A_i) n_i. A term whose difference overflows is
     (X_i/2 - A_i/2)(2 n_i): halving numbers that large is exact, doubling n is, and the
@@ -79,8 +101,8 @@ def plane_residual(X, A, n):
 
 @implements("plane.contains")
 def plane_contains(X, A, n):
-    """Is X in the plane (A, n)? |(X - A) . n| within its rounding error, evaluated on
-    (X - A) / max|X_i - A_i| (spec.planes.contains_tolerance)."""
+    """Is X in the plane (A, n)? |(X - A) . n| within its rounding error, evaluated on X - A
+    scaled by a power of two to max component in [1, 2) (spec.planes.contains_tolerance)."""
     xp, (X, A, n) = asarrays(X=X, A=A, n=n)
     for name, x in (("X", X), ("A", A), ("n", n)):
         need_shape(name, x, (3,))
@@ -88,7 +110,7 @@ def plane_contains(X, A, n):
     d = X - A
     ovf = xp.any(_overflowed(xp, d, X, A), axis=-1, keepdims=True)
     d = xp.where(ovf, 0.5 * X - 0.5 * A, d)  # only the direction of d matters
-    s, _ = _scaled(xp, d)
+    s = _to_binade(xp, d)
     u = unit_roundoff(xp, X.dtype)
     tiny = float(xp.finfo(X.dtype).smallest_normal)
     tol = contains_tolerance() * (u * lastdot(xp, xp.abs(s), xp.abs(n)) + tiny)
@@ -144,7 +166,7 @@ def polygon_convex(V):
     E = W - V
     ovf = xp.any(_overflowed(xp, E, W, V), axis=-1, keepdims=True)
     E = xp.where(ovf, 0.5 * W - 0.5 * V, E)  # a positive factor per edge keeps every turn's sign
-    N, _ = _scaled(xp, E)  # each edge scaled to max component 1
+    N = _to_binade(xp, E)  # each edge scaled by a power of two to max component in [1, 2)
     Nn = xp.concat([N[..., 1:, :], N[..., :1, :]], axis=-2)  # the next edge
     ax, ay, bx, by = N[..., 0], N[..., 1], Nn[..., 0], Nn[..., 1]
     z = ax * by - ay * bx

@@ -12,6 +12,7 @@ from cgconform.spec.errors import DomainError
 from cgconform.spec.formula import Formula, get
 
 from .law import OutOfDomain, Violation, dtype_of, law
+from .target import TargetError
 
 
 def flat(x) -> list:
@@ -104,10 +105,10 @@ def measure(formula: Formula, case: dict, got, expected=None, flush: bool = Fals
         if not math.isfinite(h):
             ratio = math.inf
         else:
-            ratio = float(abs(X.to_mp(X.to_fraction(h)) - X.to_mp(w)) / b)
+            ratio = float(abs(X.to_mp(X.to_fraction(h)) - X.to_mp(w)) / b)  # mpf -> float: inf, never an error
         if ratio > worst or (i == 0 and worst == 0):
             worst = ratio
-            ulps = (float(abs(X.to_fraction(h) - X.to_fraction(w)) / X.ulp(w, dtype))
+            ulps = (float(X.to_mp(abs(X.to_fraction(h) - X.to_fraction(w)) / X.ulp(w, dtype)))
                     if math.isfinite(h) else math.inf)
             detail = (f"component {i}: got {h!r}, exact {X.round_to(w, dtype)!r} ({ulps:.3g} ulps), "
                       f"error {ratio:.3g} x bound (c={formula.tolerance.c}, scale={float(X.to_mp(s)):.3g})")
@@ -226,8 +227,10 @@ def rejects_law(formula_id: str, strategy, argument: str, rule: str, name="rejec
             if e.argument != argument:
                 raise Violation(f"the error names {e.argument!r}, not {argument!r}: {e}") from None
             return None
-        except (ValueError, ArithmeticError):
-            return None  # another library's own error: rejected, reported as behaviour
+        except TargetError as e:
+            if isinstance(e.original, (ValueError, ArithmeticError)):
+                return None  # another library's own error: rejected, reported as behaviour
+            raise
         arr = np.asarray(got, dtype=float)
         if np.all(np.isnan(arr)):
             return None

@@ -315,7 +315,7 @@ def _residual_perp(target, c):
     r = abs(X.vdot(X.vsub(ex["A"], X.fractions_of(p)), ex["B"]))
     u, eta = X.unit_roundoff(A.dtype), eta_for(target, A.dtype)
     scale = f.tolerance.scale(**ex)
-    bound = sum((f.tolerance.c * (u * X.to_fraction(s) + Fraction(eta)) * abs(b) for s, b in zip(scale, ex["B"])), Fraction(0))
+    bound = sum((Fraction(f.tolerance.c) * (Fraction(u) * X.to_fraction(s) + Fraction(eta)) * abs(b) for s, b in zip(scale, ex["B"])), Fraction(0))
     return _check_exact(r, bound, "(A - proj_B A) . B")
 
 

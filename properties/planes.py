@@ -1,1 +1,814 @@
-"""Laws of chapter 3 (filled in by its own change)."""
+"""Laws of chapter 3: the parametric plane and the normal form, membership, the explicit line,
+convex polygons, mirroring and reflection, distances from a plane and from a line.
+
+Every bound below is the sum of the spec bounds of what the law composes (``_bound``: the spec's
+c (u scale + eta) per component, at the exact inputs that were actually used), plus the exact
+effect of what the law itself rounds or of a unit vector that is unit only to within rounding
+(eps = |n|^2 - 1, computed exactly). No hand-set tolerances."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import strategies as st
+
+from cgconform.spec import exact as EX
+from cgconform.spec import get
+from cgconform.spec.errors import DomainError
+from cgconform.spec.exact import MP, to_fraction, to_mp, unit_roundoff, vcross, vdot, vnorm, vsub
+
+from .accuracy import (accuracy_law, bound_of, call_in_domain, flat, flushes, in_domain, nan_law,
+                       rejects_law, skip_if_flushed)
+from .law import OutOfDomain, Violation, dtype_of, law
+from .strategies import _exp_range, case, cast, floats, pairs, parameters, scalars, unit_vectors, vectors
+
+V = vectors
+U = unit_vectors
+
+
+# --- helpers --------------------------------------------------------------------------------
+
+def _fr(a):
+    return EX.fractions_of(np.asarray(a))
+
+
+def _mp(x):
+    return to_mp(to_fraction(x)) if not hasattr(x, "_mpf_") else x
+
+
+def _mpnorm(xs):
+    return MP.sqrt(sum((_mp(x) ** 2 for x in xs), MP.mpf(0)))
+
+
+def _bound(fid, target, dtype, **ex):
+    """The spec's bound per output component at exact inputs ``ex``; OutOfDomain where the
+    formula's float domain does not reach (an overflowing result or scale)."""
+    f = get(fid)
+    if not in_domain(f, ex, dtype):
+        raise OutOfDomain(f"{fid} out of its domain")
+    return [bound_of(f, dtype, s, flushes(target)) for s in flat(f.tolerance.scale(**ex))]
+
+
+def _finite(*arrays):
+    for a in arrays:
+        if not np.all(np.isfinite(np.asarray(a, dtype=np.float64))):
+            raise OutOfDomain("overflow")
+
+
+def _eps(nf):
+    """|n|^2 - 1, exactly: how far a float 'unit' vector is from unit."""
+    return vdot(nf, nf) - 1
+
+
+def _rounding_of_step(B, t, d, dtype):
+    """Q = fl(B + fl(t d)), computed here in numpy (gradual underflow). Returns Q and, per
+    component, a bound on |Q_i - B_i - t d_i|: u|t d_i| + eta for the product, u(1 + u)|Q_i| for
+    the sum (the exact sum is Q_i / (1 + delta))."""
+    with np.errstate(all="ignore"):
+        Q = (B + t * d).astype(dtype)
+    _finite(Q)
+    u = to_mp(EX.unit_roundoff(dtype))
+    eta = to_mp(EX.eta(dtype))
+    tf, df, Qf = to_fraction(t), _fr(d), _fr(Q)
+    e = [u * _mp(abs(tf * x)) + eta + u * (1 + u) * _mp(abs(q)) for x, q in zip(df, Qf)]
+    return Q, e
+
+
+def _check(err, bound, what):
+    """err, bound: lists of mpf. Returns the worst ratio, raises Violation above 1."""
+    worst, at = 0.0, 0
+    for i, (e, b) in enumerate(zip(err, bound)):
+        r = math.inf if not MP.isfinite(e) else (float(e / b) if b > 0 else (0.0 if e == 0 else math.inf))
+        if r > worst:
+            worst, at = r, i
+    if worst > 1:
+        raise Violation(f"{what}: component {at} off by {float(err[at]):.3g}, bound {float(bound[at]):.3g}", worst)
+    return worst
+
+
+def _err(got, exact):
+    """|got - exact| per component, exactly (mpf); inf where got is not finite."""
+    out = []
+    for g, x in zip(flat(np.asarray(got, dtype=np.float64).tolist()), flat(exact)):
+        out.append(MP.inf if not math.isfinite(g) else abs(to_mp(to_fraction(g)) - _mp(x)))
+    return out
+
+
+def _scalar(x, dtype):
+    return np.asarray(x, dtype=dtype)
+
+
+# --- strategies -----------------------------------------------------------------------------
+
+def _non_unit(dtype):
+    """Vectors clearly not unit: ||n| - 1| >= 64u (impl's check rejects beyond ~12u), zero,
+    scaled unit vectors (2, 1/2, 1 +- 2^-j) and generic vectors."""
+    p = -int(np.log2(unit_roundoff(dtype)))
+    u = unit_roundoff(dtype)
+    factor = st.one_of(st.sampled_from([0.0, 2.0, 0.5, -3.0, 1e3, 1e-3]),
+                       st.integers(2, p - 7).flatmap(lambda j: st.sampled_from([1 + 2.0 ** -j, 1 - 2.0 ** -j])))
+    scaled = st.builds(lambda n, f: cast(dtype, n.astype(np.float64) * f), U(dtype), factor)
+
+    def far(v):
+        with np.errstate(all="ignore"):
+            return np.all(np.isfinite(v)) and not abs(float(np.linalg.norm(v.astype(np.float64))) - 1) < 64 * u
+
+    return st.one_of(scaled, V(dtype)).filter(far)
+
+
+def _in_plane_vector(dtype, n, which, k):
+    """A nonzero float vector exactly orthogonal to n (checked exactly), or None; and the index of
+    a zero component (None for the three-term one). which: (n_y, -n_x, 0), (0, n_z, -n_y),
+    (-n_z, 0, n_x), or n x sign(n), whose components are differences of same-signed components
+    (exact by Sterbenz when they are within a factor 2 of each other, as for near-diagonal n)
+    and whose three products with n round differently."""
+    nx, ny, nz = (float(c) for c in n)
+    s = 2.0 ** k
+    with np.errstate(all="ignore"):
+        if which < 3:
+            a, b, c, zero = ((ny, -nx, 0.0, 2), (0.0, nz, -ny, 0), (-nz, 0.0, nx, 1))[which]
+        else:
+            sx, sy, sz = (1.0 if x >= 0 else -1.0 for x in (nx, ny, nz))
+            a, b, c = (float(cast(dtype, x)) for x in (ny * sz - nz * sy, nz * sx - nx * sz, nx * sy - ny * sx))
+            zero = None
+        D = cast(dtype, np.array([a, b, c]) * s)
+    if not np.all(np.isfinite(D)) or not np.any(D != 0):
+        return None, None
+    if vdot(_fr(D), _fr(n)) != 0:
+        return None, None
+    return D, zero
+
+
+def _diagonal_units(dtype):
+    """Unit vectors near a diagonal (+-1, +-1, +-1)/sqrt(3), components distinct in magnitude
+    but within a factor 2 of each other."""
+    def unit(signs, order, d):
+        v = np.asarray(signs) * (1 + np.array([0.0, 0.125, 0.25])[list(order)] + 0.1 * np.asarray(d))
+        return cast(dtype, v / np.linalg.norm(v))
+
+    return st.builds(unit, st.tuples(*[st.sampled_from([1.0, -1.0])] * 3), st.permutations([0, 1, 2]),
+                     st.lists(floats(np.float64, -0.3, 0.3), min_size=3, max_size=3))
+
+
+def _in_plane(dtype):
+    """(n, D): D a nonzero vector exactly orthogonal to the unit vector n, at several scales."""
+    lo, hi = _exp_range(dtype)
+    k = st.one_of(st.integers(-8, 8), st.integers(lo + 60, hi - 4))
+    axis_zero = st.tuples(U(dtype), st.integers(0, 2), k)
+    three_term = st.tuples(_diagonal_units(dtype), st.just(3), k)
+    return st.one_of(three_term, axis_zero).map(lambda t: (t[0], *_in_plane_vector(dtype, *t))).filter(
+        lambda t: t[1] is not None)
+
+
+def _on_plane(dtype):
+    """Points X exactly on the plane (A, n): X - A = D exactly, D exactly orthogonal to n. A is
+    anything along the axis where D is 0 (so that A + D is exact), or 0, D, -D."""
+    def build(t, alpha, pick):
+        n, D, zero = t
+        if zero is not None:
+            A = np.zeros(3, dtype=dtype)
+            A[zero] = alpha
+        else:
+            A = cast(dtype, [D, -D, np.zeros(3)][pick % 3])
+        with np.errstate(all="ignore"):
+            X = (A + D).astype(dtype)
+        if not np.all(np.isfinite(X)) or vdot(vsub(_fr(X), _fr(A)), _fr(n)) != 0:
+            return None
+        return {"X": X, "A": A, "n": n}
+
+    return st.builds(build, _in_plane(dtype), floats(dtype), st.integers(0, 2)).filter(lambda c: c is not None)
+
+
+def _near_plane(dtype):
+    """X = A + D + t n, D orthogonal to n up to rounding, |t| from |D| down to far below its
+    rounding: the membership test's boundary."""
+    def build(n, A, m, k, sign):
+        with np.errstate(all="ignore"):
+            n64 = n.astype(np.float64)
+            D = np.cross(n64, m.astype(np.float64))
+            t = sign * 2.0 ** -k * float(np.linalg.norm(D))
+            X = cast(dtype, A.astype(np.float64) + D + t * n64)
+        return {"X": X, "A": A, "n": n}
+
+    return st.builds(build, U(dtype), V(dtype), V(dtype), st.integers(0, 70), st.sampled_from([1.0, -1.0, 0.0])).filter(
+        lambda c: np.all(np.isfinite(c["X"])))
+
+
+def _plane_cases(dtype, names=("X", "A", "n"), exactly_on=True):
+    """Generic, exactly-on-plane and near-plane cases. ``exactly_on=False`` leaves the exact ones
+    out: accuracy.measure() crashes (OverflowError in float(error / ulp(0))) formatting its
+    message when the exact result is 0 and the computed one is not, which is the normal case
+    there; the zero_on_plane law checks them against the same spec bound."""
+    a, b, n = names
+
+    def rename(c):
+        return {a: c["X"], b: c["A"], n: c["n"]}
+
+    generic = case(X=V(dtype), A=V(dtype), n=U(dtype))
+    parts = (generic, _on_plane(dtype), _near_plane(dtype)) if exactly_on else (generic, _near_plane(dtype))
+    return st.one_of(*parts).map(rename)
+
+
+def _t(dtype):
+    return st.one_of(parameters(dtype, -4.0, 4.0), scalars(dtype))
+
+
+# --- plane.parametric -----------------------------------------------------------------------
+
+def _parametric_cases(dtype):
+    return st.builds(lambda A, pq, u, v: {"A": A, "P": pq[0], "Q": pq[1], "u": u, "v": v},
+                     V(dtype), pairs(dtype), _t(dtype), _t(dtype))
+
+
+accuracy_law("plane.parametric", _parametric_cases)
+nan_law("plane.parametric", _parametric_cases)
+
+
+@law("corners", "plane.parametric", lambda dtype: case(A=V(dtype), P=V(dtype), Q=V(dtype)),
+     "R(0, 0) = A, R(1, 0) = A + P and R(0, 1) = A + Q, bit for bit (each one correctly rounded sum)")
+def _corners(target, c):
+    skip_if_flushed(target, c)
+    A, P, Q = c["A"], c["P"], c["Q"]
+    dt = A.dtype
+    with np.errstate(all="ignore"):
+        want = {(0, 0): A, (1, 0): (A + P).astype(dt), (0, 1): (A + Q).astype(dt)}
+    for (u, v), w in want.items():
+        if flushes(target) and np.any((w != 0) & (np.abs(w) < np.finfo(dt).tiny)):
+            raise OutOfDomain("a subnormal sum on a target that flushes subnormals")
+        got = target.call("plane.parametric", A=A, P=P, Q=Q, u=_scalar(u, dt), v=_scalar(v, dt))
+        if not np.array_equal(got, w):
+            raise Violation(f"R({u}, {v}) = {np.asarray(got).tolist()}, not {w.tolist()}")
+
+
+@law("normal_form", ("plane.parametric", "plane.residual", "euclid.cross", "euclid.normalize"),
+     _parametric_cases,
+     "every R(u, v) lies in the plane (A, n), n = normalize(P x Q): its residual is within the "
+     "residual's bound, plus the parametric bound weighted by |n_i|, plus |uP + vQ| times the "
+     "direction error of n (normalize's bound + 2 |cross error| / |P x Q|)")
+def _normal_form(target, c):
+    skip_if_flushed(target, c)
+    dt = dtype_of(c)
+    A, P, Q, u, v = c["A"], c["P"], c["Q"], c["u"], c["v"]
+    Af, Pf, Qf, uf, vf = _fr(A), _fr(P), _fr(Q), _fr(u), _fr(v)
+    cx = vcross(Pf, Qf)
+    if all(x == 0 for x in cx):
+        raise OutOfDomain("P and Q are parallel: they span no plane")
+    B_R = _bound("plane.parametric", target, dt, A=Af, P=Pf, Q=Qf, u=uf, v=vf)
+    B_c = _bound("euclid.cross", target, dt, P=Pf, Q=Qf)
+    R = call_in_domain(target, get("plane.parametric"), c)
+    C = call_in_domain(target, get("euclid.cross"), {"P": P, "Q": Q})
+    _finite(R, C)
+    if not np.any(C != 0):
+        raise OutOfDomain("the computed cross product is 0")  # |P x Q| below its own bound
+    N = call_in_domain(target, get("euclid.normalize"), {"P": C})
+    _finite(N)
+    B_n = _bound("euclid.normalize", target, dt, P=_fr(C))
+    B_r = _bound("plane.residual", target, dt, X=_fr(R), A=Af, n=_fr(N))[0]
+    r = call_in_domain(target, get("plane.residual"), {"X": R, "A": A, "n": N})
+    span = _mpnorm([uf * p + vf * q for p, q in zip(Pf, Qf)])
+    direction = _mpnorm(B_n) + 2 * _mpnorm(B_c) / vnorm(cx)
+    bound = B_r + sum((abs(_mp(x)) * b for x, b in zip(_fr(N), B_R)), MP.mpf(0)) + span * direction
+    return _check(_err(r, [0]), [bound], f"residual of R(u, v) = {np.asarray(R).tolist()}")
+
+
+# --- plane.residual -------------------------------------------------------------------------
+
+accuracy_law("plane.residual", lambda dtype: _plane_cases(dtype, exactly_on=False))
+nan_law("plane.residual", _plane_cases)
+rejects_law("plane.residual", lambda dtype: case(X=V(dtype), A=V(dtype), n=_non_unit(dtype)), "n",
+            "must be a unit vector")
+
+
+@law("antisymmetric", "plane.residual", lambda dtype: case(X=V(dtype), A=V(dtype), n=U(dtype)),
+     "swapping X and A negates the residual: |r(X, A) + r(A, X)| within the sum of their bounds")
+def _antisymmetric(target, c):
+    skip_if_flushed(target, c)
+    dt = dtype_of(c)
+    X, A, n = c["X"], c["A"], c["n"]
+    b1 = _bound("plane.residual", target, dt, X=_fr(X), A=_fr(A), n=_fr(n))[0]
+    b2 = _bound("plane.residual", target, dt, X=_fr(A), A=_fr(X), n=_fr(n))[0]
+    f = get("plane.residual")
+    r1 = call_in_domain(target, f, {"X": X, "A": A, "n": n})
+    r2 = call_in_domain(target, f, {"X": A, "A": X, "n": n})
+    _finite(r2)
+    return _check(_err(r1, [-to_fraction(float(r2))]), [b1 + b2], f"r(X, A) = {float(r1)!r}, r(A, X) = {float(r2)!r}")
+
+
+@law("zero_on_plane", "plane.residual", _on_plane,
+     "a point exactly on the plane (X - A exactly orthogonal to n) has residual 0 within the bound")
+def _zero_on_plane(target, c):
+    skip_if_flushed(target, c)
+    dt = dtype_of(c)
+    b = _bound("plane.residual", target, dt, X=_fr(c["X"]), A=_fr(c["A"]), n=_fr(c["n"]))
+    r = call_in_domain(target, get("plane.residual"), c)
+    return _check(_err(r, [0]), b, "residual on the plane")
+
+
+# --- plane.contains -------------------------------------------------------------------------
+
+accuracy_law("plane.contains", _plane_cases)
+nan_law("plane.contains", _plane_cases)
+rejects_law("plane.contains", lambda dtype: case(X=V(dtype), A=V(dtype), n=_non_unit(dtype)), "n",
+            "must be a unit vector")
+
+
+@law("on_plane", "plane.contains", _on_plane,
+     "points exactly on the plane are contained (their computed residual is rarely exactly 0)")
+def _on_plane_law(target, c):
+    skip_if_flushed(target, c)
+    got = call_in_domain(target, get("plane.contains"), c)
+    if not bool(np.asarray(got)):
+        raise Violation(f"X = {c['X'].tolist()} lies exactly on the plane (A = {c['A'].tolist()}, "
+                        f"n = {c['n'].tolist()}) but is not contained")
+
+
+def _along_normal(dtype, names=("A", "n", "t")):
+    a, n, t = names
+    lo, hi = _exp_range(dtype)
+    mag = st.one_of(st.integers(-30, 30), st.integers(lo + 40, hi - 4))
+    tt = st.builds(lambda m, e, s: float(cast(dtype, s * m * 2.0 ** e)), floats(dtype, 1.0, 2.0), mag,
+                   st.sampled_from([1.0, -1.0]))
+    return case(**{a: V(dtype), n: U(dtype), t: tt.map(lambda x: cast(dtype, x))})
+
+
+@law("off_plane", "plane.contains", _along_normal,
+     "X = A + t n, |t| beyond twice the tolerance (the oracle decides False), is not contained, "
+     "at every scale")
+def _off_plane(target, c):
+    skip_if_flushed(target, c)
+    A, n, t = c["A"], c["n"], c["t"]
+    with np.errstate(all="ignore"):
+        X = (A + t * n).astype(A.dtype)
+    _finite(X)
+    case_ = {"X": X, "A": A, "n": n}
+    f = get("plane.contains")
+    if f.oracle_for(A.dtype)(X=_fr(X), A=_fr(A), n=_fr(n)) is not False:
+        raise OutOfDomain("t within rounding of |A|: the spec accepts either answer")
+    if bool(np.asarray(call_in_domain(target, f, case_))):
+        raise Violation(f"X = A + t n with t = {float(t)!r} is reported on the plane")
+
+
+# --- line.explicit --------------------------------------------------------------------------
+
+def _explicit_cases(dtype):
+    P = V(dtype, 2)
+    p = -int(np.log2(unit_roundoff(dtype)))
+
+    def near_vertical(a, k, y, s):
+        x = float(a[0])
+        return a, cast(dtype, [x * (1 + s * 2.0 ** -k) if x != 0 else s * 2.0 ** -k, y])
+
+    cases = st.one_of(
+        st.tuples(P, P),
+        st.builds(near_vertical, P, st.integers(1, p - 1), floats(dtype), st.sampled_from([1.0, -1.0])),
+        st.builds(lambda a, x: (a, cast(dtype, [x, a[1]])), P, floats(dtype)),  # horizontal
+        st.builds(lambda a, y: (a, cast(dtype, [-a[0], y])), P, floats(dtype)),  # |x1| = |x2|
+        st.builds(lambda a, k: (a, cast(dtype, a.astype(np.float64) * 2.0 ** k)), P, st.integers(-20, 20)),  # b = 0
+    )
+    return cases.map(lambda t: {"P1": t[0], "P2": t[1]}).filter(
+        lambda c: np.all(np.isfinite(c["P2"])) and c["P1"][0] != c["P2"][0])
+
+
+accuracy_law("line.explicit", _explicit_cases)
+nan_law("line.explicit", _explicit_cases)
+rejects_law("line.explicit",
+            lambda dtype: st.one_of(
+                st.builds(lambda a, y: {"P1": a, "P2": cast(dtype, [a[0], y])}, V(dtype, 2), floats(dtype)),
+                V(dtype, 2).map(lambda a: {"P1": a, "P2": a.copy()})),  # the same point twice
+            "P2", "must not have the same x as P1 (a vertical line has no slope-intercept form)")
+
+
+@law("passes_through", "line.explicit", _explicit_cases,
+     "both points satisfy y = m x + b: |y_i - (m x_i + b)| <= |x_i| bound_m + bound_b")
+def _passes_through(target, c):
+    skip_if_flushed(target, c)
+    dt = dtype_of(c)
+    ex = {"P1": _fr(c["P1"]), "P2": _fr(c["P2"])}
+    bm, bb = _bound("line.explicit", target, dt, **ex)
+    got = call_in_domain(target, get("line.explicit"), c)
+    _finite(got)
+    m, b = _fr(got)
+    errs, bounds = [], []
+    for x, y in (ex["P1"], ex["P2"]):
+        errs.append(abs(_mp(y - (m * x + b))))
+        bounds.append(abs(_mp(x)) * bm + bb)
+    return _check(errs, bounds, f"(m, b) = {np.asarray(got).tolist()}")
+
+
+@law("symmetric", "line.explicit", _explicit_cases,
+     "the line through P1, P2 is the line through P2, P1: (m, b) agree within the sum of both bounds")
+def _explicit_symmetric(target, c):
+    skip_if_flushed(target, c)
+    dt = dtype_of(c)
+    ex = {"P1": _fr(c["P1"]), "P2": _fr(c["P2"])}
+    bnd = _bound("line.explicit", target, dt, **ex)
+    f = get("line.explicit")
+    a = call_in_domain(target, f, c)
+    b = call_in_domain(target, f, {"P1": c["P2"], "P2": c["P1"]})
+    _finite(a, b)
+    return _check(_err(a, _fr(b)), [2 * x for x in bnd], f"{np.asarray(a).tolist()} vs {np.asarray(b).tolist()}")
+
+
+# --- polygon.convex -------------------------------------------------------------------------
+
+def _poly_vertices(n, orient, phase, r, cx, cy, k=1):
+    j = np.arange(n)
+    ang = phase + orient * 2 * np.pi * k * j / n
+    return np.stack([cx + r * np.cos(ang), cy + r * np.sin(ang)], axis=-1)
+
+
+def _scale_and_center(dtype):
+    lo, hi = _exp_range(dtype)
+    e = st.one_of(st.integers(-8, 8), st.integers(lo + 40, hi - 4))
+    return st.tuples(e, floats(dtype, -4.0, 4.0), floats(dtype, -4.0, 4.0))
+
+
+def _finite_poly(V):
+    return np.all(np.isfinite(V)) and get("polygon.convex").domain(_fr(V))
+
+
+def _regular(dtype, k_of=lambda n: st.just(1), ns=tuple(range(3, 13))):
+    def build(n, orient, phase, sc, k):
+        e, a, b = sc
+        r = 2.0 ** e
+        with np.errstate(all="ignore"):
+            return cast(dtype, _poly_vertices(n, orient, phase, r, a * r, b * r, k))
+
+    return st.sampled_from(ns).flatmap(lambda n: st.builds(
+        build, st.just(n), st.sampled_from([1, -1]), st.floats(0, 2 * np.pi), _scale_and_center(dtype), k_of(n))
+    ).filter(_finite_poly)
+
+
+def _collinear_rectangle(dtype):
+    """An axis-aligned rectangle with its edges' midpoints as extra vertices: exactly collinear."""
+    def build(a, b, e, orient, shift):
+        s = 2.0 ** e
+        pts = np.array([[0, 0], [a, 0], [2 * a, 0], [2 * a, b], [2 * a, 2 * b], [a, 2 * b], [0, 2 * b], [0, b]], float)
+        pts = pts[::orient] * s
+        return cast(dtype, np.roll(pts, shift, axis=0))
+
+    return st.builds(build, st.integers(1, 64), st.integers(1, 64), st.integers(-20, 20), st.sampled_from([1, -1]),
+                     st.integers(0, 7)).filter(_finite_poly)
+
+
+def _stars(dtype):
+    def ks(n):
+        return [k for k in range(2, (n + 1) // 2) if math.gcd(n, k) == 1]
+
+    return _regular(dtype, lambda n: st.sampled_from(ks(n)), tuple(n for n in range(5, 13) if ks(n)))
+
+
+def _dents(dtype):
+    def build(n, orient, phase, sc, i, delta):
+        e, a, b = sc
+        r = 2.0 ** e
+        P = _poly_vertices(n, orient, phase, r, a * r, b * r)
+        ang = phase + orient * 2 * np.pi * i / n
+        rho = r * (np.cos(2 * np.pi / n) - delta)  # inside the chord between its neighbours
+        P[i] = [a * r + rho * np.cos(ang), b * r + rho * np.sin(ang)]
+        with np.errstate(all="ignore"):
+            return cast(dtype, P)
+
+    return st.integers(4, 12).flatmap(lambda n: st.builds(
+        build, st.just(n), st.sampled_from([1, -1]), st.floats(0, 2 * np.pi), _scale_and_center(dtype),
+        st.one_of(st.just(0), st.integers(0, n - 1)), st.floats(0.05, 0.9))).filter(_finite_poly)
+
+
+def _pushed_midpoint(dtype):
+    """A regular polygon with an extra vertex at an edge's midpoint, pushed out or in by
+    2^-k of the radius: convex, concave, or within rounding of collinear."""
+    def build(n, phase, i, k, sign):
+        P = _poly_vertices(n, 1, phase, 1.0, 0.0, 0.0)
+        a, b = P[i], P[(i + 1) % n]
+        mid = (a + b) / 2
+        out = mid / np.linalg.norm(mid)
+        Q = np.insert(P, i + 1, mid + sign * 2.0 ** -k * out, axis=0)
+        return cast(dtype, Q)
+
+    return st.builds(build, st.integers(3, 8), st.floats(0, 2 * np.pi), st.integers(0, 2), st.integers(1, 60),
+                     st.sampled_from([1.0, -1.0])).filter(_finite_poly)
+
+
+def _random_polygons(dtype):
+    return st.integers(3, 8).flatmap(lambda n: st.lists(V(dtype, 2), min_size=n, max_size=n)).map(
+        lambda vs: cast(dtype, np.stack(vs))).filter(_finite_poly)
+
+
+def _polygons(dtype):
+    return st.one_of(_random_polygons(dtype), _regular(dtype), _stars(dtype), _dents(dtype),
+                     _pushed_midpoint(dtype), _collinear_rectangle(dtype))
+
+
+def _poly_cases(dtype):
+    return _polygons(dtype).map(lambda V: {"V": V})
+
+
+accuracy_law("polygon.convex", _poly_cases)
+nan_law("polygon.convex", _poly_cases)
+rejects_law("polygon.convex",
+            lambda dtype: st.builds(lambda V, i: {"V": np.insert(V, i % len(V), V[i % len(V)], axis=0)},
+                                    _polygons(dtype), st.integers(0, 11)),
+            "V", "consecutive vertices must be distinct")
+rejects_law("polygon.convex",
+            lambda dtype: st.integers(1, 2).flatmap(lambda n: st.lists(V(dtype, 2), min_size=n, max_size=n)).map(
+                lambda vs: {"V": cast(dtype, np.stack(vs))}),
+            "V", "must have at least 3 vertices", name="rejects_too_few")
+
+
+def _poly_law(name, strategy, want, doc):
+    @law(name, "polygon.convex", lambda dtype: strategy(dtype).map(lambda V: {"V": V}), doc)
+    def check(target, c):
+        skip_if_flushed(target, c)
+        oracle = get("polygon.convex").oracle_for(c["V"].dtype)
+        if oracle(_fr(c["V"])) is not want:
+            raise OutOfDomain("the rounded vertices changed the answer (or made it either)")
+        got = bool(np.asarray(call_in_domain(target, get("polygon.convex"), c)))
+        if got is not want:
+            raise Violation(f"{name}: got {got} for V = {c['V'].tolist()}")
+
+    return check
+
+
+_poly_law("regular_convex", lambda dt: st.one_of(_regular(dt), _collinear_rectangle(dt)), True,
+          "regular polygons, either orientation, any size and place, and rectangles with exactly "
+          "collinear extra vertices, are convex")
+_poly_law("star_not_convex", _stars, False,
+          "star polygons {n/k} (the pentagram, ...) turn one way at every vertex but wind k > 1 times: "
+          "not convex")
+_poly_law("dent_not_convex", _dents, False, "a convex polygon with one vertex pushed inside is not convex")
+
+
+@law("relabel_invariant", "polygon.convex",
+     lambda dtype: st.builds(lambda c, j, rev: dict(c, shift=j, reverse=rev), _poly_cases(dtype),
+                             st.integers(0, 11), st.booleans()),
+     "convexity does not depend on which vertex comes first or on the orientation: a cyclic shift "
+     "and a reversal of the vertices give the same answer (where the spec decides one)")
+def _relabel(target, c):
+    skip_if_flushed(target, c)
+    V = c["V"]
+    if get("polygon.convex").oracle_for(V.dtype)(_fr(V)) is None:
+        raise OutOfDomain("within rounding: the spec accepts either answer")
+    W = np.roll(V, c["shift"] % len(V), axis=0)
+    if c["reverse"]:
+        W = W[::-1].copy()
+    f = get("polygon.convex")
+    a = bool(np.asarray(call_in_domain(target, f, {"V": V})))
+    b = bool(np.asarray(call_in_domain(target, f, {"V": W})))
+    if a != b:
+        raise Violation(f"convex(V) = {a} but {b} after shifting by {c['shift']}"
+                        f"{' and reversing' if c['reverse'] else ''}; V = {V.tolist()}")
+
+
+# --- mirroring and reflection ---------------------------------------------------------------
+
+def _vn(dtype):
+    return case(v=V(dtype), n=U(dtype))
+
+
+for _fid in ("plane.mirror_about_normal", "plane.reflect"):
+    accuracy_law(_fid, _vn)
+    nan_law(_fid, _vn)
+    rejects_law(_fid, lambda dtype: case(v=V(dtype), n=_non_unit(dtype)), "n", "must be a unit vector")
+
+
+def _involution(fid):
+    @law("involution", fid, _vn,
+         "applying it twice gives v back: |F(F(v)) - v|_i <= 4|eps||n.v||n_i| (F^2 = I + 4 eps nn^T "
+         "for |n|^2 = 1 + eps) + the first bound carried through F (|e_i| + 2|n_i| sum_j |n_j||e_j|) "
+         "+ the second bound")
+    def check(target, c):
+        skip_if_flushed(target, c)
+        dt = dtype_of(c)
+        v, n = c["v"], c["n"]
+        vf, nf = _fr(v), _fr(n)
+        B1 = _bound(fid, target, dt, v=vf, n=nf)
+        f = get(fid)
+        r1 = call_in_domain(target, f, c)
+        _finite(r1)
+        B2 = _bound(fid, target, dt, v=_fr(r1), n=nf)
+        r2 = call_in_domain(target, f, {"v": r1, "n": n})
+        eps, s = abs(_mp(_eps(nf))), abs(_mp(vdot(nf, vf)))
+        carried = sum((abs(_mp(x)) * b for x, b in zip(nf, B1)), MP.mpf(0))
+        bound = [4 * eps * s * abs(_mp(x)) + b1 + 2 * abs(_mp(x)) * carried + b2 for x, b1, b2 in zip(nf, B1, B2)]
+        return _check(_err(r2, vf), bound, f"F(F(v)) = {np.asarray(r2).tolist()} for v = {v.tolist()}")
+
+    return check
+
+
+def _preserves_length(fid):
+    @law("preserves_length", fid, _vn,
+         "|F(v)| = |v|: off by at most the bound's 2-norm plus 4 (n.v)^2 |eps| / |v| (|F v|^2 = "
+         "|v|^2 + 4 eps (n.v)^2 for |n|^2 = 1 + eps)")
+    def check(target, c):
+        skip_if_flushed(target, c)
+        dt = dtype_of(c)
+        v, n = c["v"], c["n"]
+        vf, nf = _fr(v), _fr(n)
+        if not any(x != 0 for x in vf):
+            raise OutOfDomain("the zero vector")
+        B1 = _bound(fid, target, dt, v=vf, n=nf)
+        r = call_in_domain(target, get(fid), c)
+        _finite(r)
+        nv = vnorm(vf)
+        bound = _mpnorm(B1) + 4 * _mp(vdot(nf, vf)) ** 2 * abs(_mp(_eps(nf))) / nv
+        return _check([abs(_mpnorm(_fr(r)) - nv)], [bound], f"|F(v)| = {float(_mpnorm(_fr(r)))!r}, |v| = {float(nv)!r}")
+
+    return check
+
+
+def _on_normal(fid, sign, name, doc):
+    """F(s n) = sign (1 + 2 eps) s n exactly (s a power of two): within 2|eps||s n_i| + the bound."""
+    @law(name, fid, lambda dtype: case(n=U(dtype), k=st.integers(-20, 20)), doc)
+    def check(target, c):
+        skip_if_flushed(target, c)
+        n = c["n"]
+        dt = n.dtype
+        v = cast(dt, n.astype(np.float64) * 2.0 ** c["k"])
+        vf, nf = _fr(v), _fr(n)
+        if vf != [x * to_fraction(2.0 ** c["k"]) for x in nf]:
+            raise OutOfDomain("s n is not exact")
+        B1 = _bound(fid, target, dt, v=vf, n=nf)
+        r = call_in_domain(target, get(fid), {"v": v, "n": n})
+        eps = abs(_mp(_eps(nf)))
+        bound = [2 * eps * abs(_mp(x)) + b for x, b in zip(vf, B1)]
+        want = [sign * x for x in vf]
+        return _check(_err(r, want), bound, f"F({v.tolist()}) = {np.asarray(r).tolist()}")
+
+    return check
+
+
+def _in_plane_law(fid, sign, name, doc):
+    @law(name, fid, lambda dtype: _in_plane(dtype).map(lambda t: {"n": t[0], "v": t[1]}), doc)
+    def check(target, c):
+        skip_if_flushed(target, c)
+        dt = dtype_of(c)
+        vf, nf = _fr(c["v"]), _fr(c["n"])
+        B1 = _bound(fid, target, dt, v=vf, n=nf)
+        r = call_in_domain(target, get(fid), c)
+        return _check(_err(r, [sign * x for x in vf]), B1,
+                      f"F({c['v'].tolist()}) = {np.asarray(r).tolist()}, n = {c['n'].tolist()}")
+
+    return check
+
+
+def _det3(cols):
+    (a, b, c), (d, e, f), (g, h, i) = cols  # columns; det is the same for the transpose
+    return a * (e * i - f * h) - d * (b * i - c * h) + g * (b * f - c * e)
+
+
+def _det_law(fid, sign, name):
+    @law(name, fid, lambda dtype: case(n=U(dtype)),
+         f"the linear map's determinant (of its images of e1, e2, e3) is {'+' if sign > 0 else '-'}1: "
+         f"{'2|n|^2 - 1' if sign > 0 else '1 - 2|n|^2'} exactly, within prod(|m_j| + |E_j|) - prod|m_j| "
+         "(multilinearity and Hadamard's inequality; m_j the exact columns, |E_j| the bounds' 2-norms)")
+    def check(target, c):
+        skip_if_flushed(target, c)
+        n = c["n"]
+        dt = n.dtype
+        nf = _fr(n)
+        eye = np.eye(3, dtype=dt)
+        f = get(fid)
+        cols, pad, base = [], MP.mpf(1), MP.mpf(1)
+        for j in range(3):
+            ef = _fr(eye[j])
+            r = call_in_domain(target, f, {"v": eye[j].copy(), "n": n})
+            _finite(r)
+            cols.append(_fr(r))
+            mj = vnorm(f.oracle(v=ef, n=nf))
+            pad *= mj + _mpnorm(_bound(fid, target, dt, v=ef, n=nf))
+            base *= mj
+        q = vdot(nf, nf)
+        want = 2 * q - 1 if sign > 0 else 1 - 2 * q
+        got = _det3(cols)
+        return _check([abs(_mp(got - want))], [pad - base], f"det = {float(got)!r}, exact {float(want)!r}")
+
+    return check
+
+
+for _fid in ("plane.mirror_about_normal", "plane.reflect"):
+    _involution(_fid)
+    _preserves_length(_fid)
+
+_on_normal("plane.mirror_about_normal", 1, "fixes_normal",
+           "the half-turn about n fixes n (and its multiples): M(s n) = (1 + 2 eps) s n")
+_on_normal("plane.reflect", -1, "negates_normal",
+           "the reflection in the plane negates the normal: R(s n) = -(1 + 2 eps) s n")
+_in_plane_law("plane.mirror_about_normal", -1, "negates_in_plane",
+              "the half-turn about n negates vectors of the plane (exactly orthogonal to n), within the bound")
+_in_plane_law("plane.reflect", 1, "fixes_in_plane",
+              "the reflection in the plane fixes vectors of the plane (exactly orthogonal to n), within the bound")
+_det_law("plane.mirror_about_normal", 1, "det_plus_one")
+_det_law("plane.reflect", -1, "det_minus_one")
+
+
+@law("is_minus_mirror", ("plane.reflect", "plane.mirror_about_normal"), _vn,
+     "the plane's reflection is the negative of the seed's mirroring (erratum seed-mirror-is-half-turn): "
+     "|R(v) + M(v)| within the sum of their bounds")
+def _is_minus_mirror(target, c):
+    skip_if_flushed(target, c)
+    dt = dtype_of(c)
+    ex = {"v": _fr(c["v"]), "n": _fr(c["n"])}
+    bR = _bound("plane.reflect", target, dt, **ex)
+    bM = _bound("plane.mirror_about_normal", target, dt, **ex)
+    r = call_in_domain(target, get("plane.reflect"), c)
+    m = call_in_domain(target, get("plane.mirror_about_normal"), c)
+    _finite(r, m)
+    return _check(_err(r, [-x for x in _fr(m)]), [a + b for a, b in zip(bR, bM)],
+                  f"R(v) = {np.asarray(r).tolist()}, M(v) = {np.asarray(m).tolist()}")
+
+
+# --- plane.point_distance -------------------------------------------------------------------
+
+def _distance_cases(dtype):
+    return _plane_cases(dtype, ("Q", "B", "n"))
+
+
+accuracy_law("plane.point_distance", lambda dtype: _plane_cases(dtype, ("Q", "B", "n"), exactly_on=False))
+nan_law("plane.point_distance", _distance_cases)
+rejects_law("plane.point_distance", lambda dtype: case(Q=V(dtype), B=V(dtype), n=_non_unit(dtype)), "n",
+            "must be a unit vector")
+
+
+@law("signed_across", "plane.point_distance", lambda dtype: _along_normal(dtype, ("B", "n", "t")),
+     "Q = B + t n (rounded) is at signed distance t, on either side: |dist - t| <= the bound + "
+     "|t||eps| + sum |n_i| |Q_i - B_i - t n_i| (the rounding of Q, bounded a priori)")
+def _signed_across(target, c):
+    skip_if_flushed(target, c)
+    B, n, t = c["B"], c["n"], c["t"]
+    dt = B.dtype
+    Q, e = _rounding_of_step(B, t, n, dt)
+    nf = _fr(n)
+    b = _bound("plane.point_distance", target, dt, Q=_fr(Q), B=_fr(B), n=nf)[0]
+    d = call_in_domain(target, get("plane.point_distance"), {"Q": Q, "B": B, "n": n})
+    tf = to_fraction(t)
+    bound = b + abs(_mp(tf)) * abs(_mp(_eps(nf))) + sum((abs(_mp(x)) * ei for x, ei in zip(nf, e)), MP.mpf(0))
+    return _check(_err(d, [tf]), [bound], f"dist(B + t n) = {float(d)!r} for t = {float(t)!r}")
+
+
+@law("equals_residual", ("plane.point_distance", "plane.residual"), _distance_cases,
+     "the signed distance of Q from (B, n) is the residual (Q - B) . n, within the sum of both bounds")
+def _equals_residual(target, c):
+    skip_if_flushed(target, c)
+    dt = dtype_of(c)
+    Qf, Bf, nf = _fr(c["Q"]), _fr(c["B"]), _fr(c["n"])
+    bd = _bound("plane.point_distance", target, dt, Q=Qf, B=Bf, n=nf)[0]
+    br = _bound("plane.residual", target, dt, X=Qf, A=Bf, n=nf)[0]
+    d = call_in_domain(target, get("plane.point_distance"), c)
+    r = call_in_domain(target, get("plane.residual"), {"X": c["Q"], "A": c["B"], "n": c["n"]})
+    _finite(r)
+    return _check(_err(d, [to_fraction(float(r))]), [bd + br], f"dist = {float(d)!r}, residual = {float(r)!r}")
+
+
+# --- line.point_distance --------------------------------------------------------------------
+
+def _line_cases(dtype):
+    def near_line(B, w, t, m, k):
+        with np.errstate(all="ignore"):
+            w64 = w.astype(np.float64)
+            off = np.cross(w64, m.astype(np.float64))
+            Q = cast(dtype, B.astype(np.float64) + float(t) * w64 + 2.0 ** -k * off)
+        return {"Q": Q, "B": B, "w": w}
+
+    near = st.builds(near_line, V(dtype), U(dtype), _t(dtype), V(dtype), st.integers(0, 60)).filter(
+        lambda c: np.all(np.isfinite(c["Q"])))
+    return st.one_of(case(Q=V(dtype), B=V(dtype), w=U(dtype)), near)
+
+
+accuracy_law("line.point_distance", _line_cases)
+nan_law("line.point_distance", _line_cases)
+rejects_law("line.point_distance", lambda dtype: case(Q=V(dtype), B=V(dtype), w=_non_unit(dtype)), "w",
+            "must be a unit vector (the zero vector is no direction)")
+
+
+@law("on_line", "line.point_distance", lambda dtype: _along_normal(dtype, ("B", "w", "t")),
+     "Q = B + t w (rounded) is on the line: its distance is at most |w| |e| + the bound, e the "
+     "a-priori rounding of Q (|w x (t w + e)| = |w x e|)")
+def _on_line(target, c):
+    skip_if_flushed(target, c)
+    B, w, t = c["B"], c["w"], c["t"]
+    dt = B.dtype
+    Q, e = _rounding_of_step(B, t, w, dt)
+    wf = _fr(w)
+    b = _bound("line.point_distance", target, dt, Q=_fr(Q), B=_fr(B), w=wf)[0]
+    d = call_in_domain(target, get("line.point_distance"), {"Q": Q, "B": B, "w": w})
+    return _check(_err(d, [0]), [b + vnorm(wf) * _mpnorm(e)], f"dist(B + t w) = {float(d)!r}")
+
+
+@law("along_line", "line.point_distance",
+     lambda dtype: st.builds(lambda c, t: dict(c, t=t), _line_cases(dtype), _t(dtype)),
+     "moving Q along the line does not change its distance: |d(Q + t w) - d(Q)| <= |w||e| + both "
+     "bounds, e the a-priori rounding of Q + t w")
+def _along_line(target, c):
+    skip_if_flushed(target, c)
+    Q, B, w, t = c["Q"], c["B"], c["w"], c["t"]
+    dt = B.dtype
+    Q2, e = _rounding_of_step(Q, t, w, dt)
+    wf, Bf = _fr(w), _fr(B)
+    b1 = _bound("line.point_distance", target, dt, Q=_fr(Q), B=Bf, w=wf)[0]
+    b2 = _bound("line.point_distance", target, dt, Q=_fr(Q2), B=Bf, w=wf)[0]
+    f = get("line.point_distance")
+    d1 = call_in_domain(target, f, {"Q": Q, "B": B, "w": w})
+    d2 = call_in_domain(target, f, {"Q": Q2, "B": B, "w": w})
+    _finite(d1)
+    return _check(_err(d2, [to_fraction(float(d1))]), [b1 + b2 + vnorm(wf) * _mpnorm(e)],
+                  f"d(Q) = {float(d1)!r}, d(Q + t w) = {float(d2)!r}")

@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, Phase, Verbosity, given, reject, seed as hse
 
 from .accuracy import skip_if_flushed
 from .law import Law, OutOfDomain, Violation
-from .target import Target
+from .target import Target, TargetError
 
 PROFILES = {
     # examples per (law, target, dtype); all derandomised by default, so CI cannot flake
@@ -117,7 +117,7 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
     if dtype not in law.dtypes:
         res.status, res.message = "skip", f"law is for {', '.join(law.dtypes)}"
         return res
-    state = {"worst": None, "n": 0, "fail": None, "flushed": 0}
+    state = {"worst": None, "n": 0, "fail": None, "flushed": 0, "error": None}
 
     def one(case):
         try:
@@ -128,8 +128,11 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
         except Violation as v:
             state["fail"] = (case, str(v), v.ratio)
             raise
-        except Exception as e:  # a target's crash is a finding, with its input
-            state["fail"] = (case, f"{type(e).__name__}: {e}", None)
+        except TargetError as e:  # a target's crash is a finding, with its input
+            state["fail"] = (case, f"the target raised {e}", None)
+            raise
+        except Exception as e:  # the law's own code failed: an error of the suite, not a finding
+            state["error"] = (case, f"the law raised {type(e).__name__}: {e}")
             raise
         state["n"] += 1
         if r is not None:
@@ -139,8 +142,13 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
     try:
         with np.errstate(all="ignore"):  # overflow to inf is the targets' business, judged by the laws
             _run_all(law, dtype, profile, seed, one)
-    except Exception:
-        case, msg, ratio = state["fail"] if state["fail"] else ({}, "failed", None)
+    except Exception as e:
+        if state["error"] is not None or state["fail"] is None:
+            case, msg = state["error"] or ({}, f"{type(e).__name__}: {e}")
+            res.status, res.message, res.counterexample = "error", msg, case_to_json(case)
+            res.replay = replay_command(law, target, case) if case else ""
+            return res
+        case, msg, ratio = state["fail"]
         res.status = "fail"
         res.message = msg
         res.counterexample = case_to_json(case)

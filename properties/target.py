@@ -7,7 +7,7 @@ from typing import Callable
 
 import numpy as np
 
-from cgconform.spec.errors import AffineTypeError
+from cgconform.spec.errors import AffineTypeError, DomainError
 
 BACKENDS = ("numpy", "jax", "torch")
 DTYPES = ("float32", "float64")
@@ -15,6 +15,15 @@ DTYPES = ("float32", "float64")
 
 class Unsupported(Exception):
     """The target does not implement this spec ID."""
+
+
+class TargetError(Exception):
+    """The target raised something other than the spec's DomainError: a crash on an input is a
+    finding (the law fails), unlike an exception in a law's own code (an error of the suite)."""
+
+    def __init__(self, original: BaseException):
+        super().__init__(f"{type(original).__name__}: {original}")
+        self.original = original
 
 
 class Target:
@@ -44,7 +53,12 @@ class Target:
             fn = self._ops()[formula_id]
         except KeyError:
             raise Unsupported(f"{self.name} does not implement {formula_id}") from None
-        return fn(**inputs)
+        try:
+            return fn(**inputs)
+        except DomainError:
+            raise
+        except Exception as e:
+            raise TargetError(e) from e
 
     def __repr__(self):
         return f"<target {self.name}>"

@@ -213,7 +213,7 @@ register(Formula(
     examples=(Example({"P": [0, 1, 1], "Q": [-1, 1, -1]}, True,
                       "seed: A=[1,0,0], B=[1,1,1], C=[-1,1,-1]: AB and AC are perpendicular"),),
     notes="A computed dot product of exactly perpendicular vectors is rarely exactly 0, so the test "
-          "is |P . Q| <= 6 u sum|P_i Q_i| (of the vectors scaled to max component 1): exactly "
+          "is |P . Q| <= 6 u sum|P_i Q_i| (of the vectors rescaled by powers of two, exactly): exactly "
           "perpendicular inputs always give True; |P . Q| beyond twice that always gives False; in "
           "between either answer is right. The zero vector is perpendicular to everything.",
 ))

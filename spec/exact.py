@@ -50,9 +50,12 @@ def to_fraction(x) -> Fraction:
     """The exact value of a finite float, or of an mpf."""
     if isinstance(x, Fraction):
         return x
-    if isinstance(x, mpmath.mpf):
-        man, exp = MP.mpf(x).man_exp
-        return Fraction(int(man)) * (Fraction(2) ** int(exp))
+    if hasattr(x, "_mpf_"):  # an mpf of any mpmath context (MP's type is not mpmath.mpf)
+        if not MP.isfinite(x):
+            raise ValueError(f"{x} has no exact value")
+        sign, man, exp, _ = x._mpf_  # value = (-1)^sign man 2^exp
+        v = Fraction(int(man)) * (Fraction(2) ** int(exp))
+        return -v if sign else v
     if isinstance(x, (bool, np.bool_)):
         raise TypeError("booleans are not numbers here")
     if isinstance(x, (int, np.integer)):

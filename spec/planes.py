@@ -13,7 +13,7 @@ import itertools
 from fractions import Fraction
 
 from . import conventions as C
-from .exact import MP, fmt, unit_roundoff, vabs, vcross, vdot, vnorm, vsub
+from .exact import MP, fmt, to_fraction, unit_roundoff, vabs, vcross, vdot, vnorm, vsub
 from .formula import Arg, Erratum, Formula, Output, Tolerance, register
 
 SEC_PLANE_PARAM = "Parametric equation of a plane: 1) two vectors P, Q inside the plane and a point A"
@@ -59,10 +59,6 @@ def is_unit(n, u=_DOMAIN_U) -> bool:
     return (1 - t) ** 2 <= s <= (1 + t) ** 2
 
 
-def _mp(x):
-    return MP.mpf(x.numerator) / x.denominator if isinstance(x, Fraction) else MP.mpf(x)
-
-
 # --- 1) the parametric plane ---------------------------------------------------------------
 
 def _parametric(A, P, Q, u, v):
@@ -106,7 +102,7 @@ def _residual(X, A, n):
     return vdot(vsub(X, A), n)
 
 
-def _residual_scale(X, A, n):
+def _offset_scale(X, A, n):
     return sum((abs(c) * (abs(x) + abs(a) + abs(x - a)) for x, a, c in zip(X, A, n)), Fraction(0))
 
 
@@ -120,7 +116,7 @@ def _offset_tolerance(first, second):
             "(gamma_3 sum |d_i n_i|): |error| <= 4u sum |n_i d_i|, within 4u of the scale; the "
             f"plane's offset form n.{first} - n.{second} (n.{first} + D with D = -n.{second}) is within "
             "3u of it too. Three products may underflow: 3 eta",
-        scale=_residual_scale,
+        scale=(lambda X, A, n: _offset_scale(X, A, n)) if first == "X" else (lambda Q, B, n: _offset_scale(Q, B, n)),
     )
 
 
@@ -147,11 +143,13 @@ register(Formula(
 
 def contains_tolerance() -> int:
     """The membership test's tolerance, in units of u * sum|s_i n_i| (+ the smallest normal),
-    s = (X - A) / max|X_i - A_i|.
+    s = (X - A) 2^-E scaled exactly to max component in [1, 2).
 
-    The computed s has relative error 2u per component (the difference, the division), the dot
-    product adds gamma_3: |error| <= 5u sum|s_i n_i| + 3 underflows of at most half an ulp of the
-    smallest normal (a whole one where subnormals flush). 6 covers both."""
+    The computed s has relative error u per component (the difference; the scaling is exact);
+    the three products u, the two sums 2u: |error| <= 4u sum|s_i n_i| + 3 underflows of at most
+    half an ulp of the smallest normal (a whole one where subnormals flush). 6 covers it, and the
+    oracle's 'either' zone (twice the tolerance, its underflow term tiny * max|d_i|, within a
+    factor 2 of impl's tiny * 2^E) still leaves impl's answer decided wherever the oracle's is."""
     return 6
 
 
@@ -192,8 +190,8 @@ register(Formula(
     bad_input=(("n", unit_rule("n")), ("X", "must be finite (membership is a yes/no question)")),
     notes="The computed residual of a point exactly on the plane is rarely exactly 0, so the test is "
           "|(X - A) . n| <= 6 (u sum|d_i n_i| + m tiny), d = X - A, m = max|d_i|, tiny the smallest "
-          "normal (impl evaluates it on d / m, as euclid.perpendicular does, so that tiny and huge "
-          "offsets neither underflow nor overflow). Exactly on the plane (X = A included) is always "
+          "normal (impl evaluates it on d scaled exactly by a power of two to max component in [1, 2), "
+          "so that tiny and huge offsets neither underflow nor overflow). Exactly on the plane (X = A included) is always "
           "True; beyond twice the tolerance always False; in between either answer is right. "
           "Non-finite input raises: a yes/no answer has no NaN to give.",
 ))
@@ -255,11 +253,13 @@ register(Formula(
 
 def convex_tolerance() -> int:
     """The orientation test's tolerance, in units of u (|a_x b_y| + |a_y b_x|) (+ the smallest
-    normal) of successive edges a, b scaled to max component 1.
+    normal) of successive edges a, b, each scaled exactly (by a power of two) to max component in
+    [1, 2).
 
-    Each scaled component carries 2u (the difference, the division); the two products u each,
-    the difference u: |error| <= 6u (|a_x b_y| + |a_y b_x|) + two underflows. 8 covers it with
-    room for the abs-sum being computed too."""
+    Each scaled component carries u (the difference); the two products u each, their difference
+    u: |error| <= 4u (|a_x b_y| + |a_y b_x|) + two underflows. 8 covers it with room for the
+    abs-sum being computed too, and for the oracle's underflow term tiny |a|_inf |b|_inf being up
+    to 4 times impl's tiny 2^(E_a + E_b)."""
     return 8
 
 
@@ -467,11 +467,11 @@ register(Formula(
 
 
 def _line_distance(Q, B, w):
-    return vnorm(vcross(w, vsub(Q, B)))
+    return to_fraction(vnorm(vcross(w, vsub(Q, B))))  # |w x v| to 200 bits, held exactly
 
 
 def _line_distance_scale(Q, B, w):
-    return vnorm(Q) + vnorm(B) + vnorm(vsub(Q, B))
+    return to_fraction(vnorm(Q) + vnorm(B) + vnorm(vsub(Q, B)))
 
 
 register(Formula(

@@ -18,11 +18,14 @@ def test_erratum_is_documented(formula, erratum):
 
 @pytest.mark.parametrize("formula,erratum", [x for x in ERRATA if x[1].literal], ids=lambda x: getattr(x, "key", ""))
 def test_erratum_literal_is_a_planted_bug(formula, erratum):
-    """The seed's literal version is a planted bug (test_planted shows its laws catch it)."""
+    """The seed's literal version is a planted bug (test_planted shows its laws catch it). It
+    usually breaks the erratum's own ID; the seed's mirror formula, taken as the reflection in
+    a plane it is presented as, breaks plane.reflect."""
     planted = {p.name: p for p in all_planted()}
     assert erratum.literal in planted, erratum.literal
     p = planted[erratum.literal]
-    assert p.id == formula.id and p.erratum == erratum.key and p.catches
+    assert p.erratum == erratum.key and p.catches
+    assert p.id == formula.id or erratum.key in {e.key for e in formula.errata}
 
 
 def test_seed_cross_example_is_not_perpendicular():

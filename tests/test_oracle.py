@@ -46,6 +46,9 @@ def test_round_to_float32_agrees_with_ieee_multiplication(a, b):
 def test_to_fraction_is_exact():
     assert X.to_fraction(0.1) == Fraction(3602879701896397, 36028797018963968)
     assert X.to_fraction(X.MP.mpf(0.1)) == Fraction(0.1)
+    assert X.to_fraction(X.MP.mpf(-0.375)) == Fraction(-3, 8)  # the sign of an mpf is kept
+    assert X.to_fraction(X.MP.mpf(2) ** 3000) == Fraction(2) ** 3000  # beyond float range
+    assert X.round_to(-X.MP.pi, np.float64) == -np.pi
     with pytest.raises(ValueError):
         X.to_fraction(float("nan"))
 

@@ -80,6 +80,10 @@ def _interpolate_clamps(A, B, t):
     return (1 - tc) * A + tc * B
 
 
+def _line_backwards(A, B, t):
+    return A + t[..., None] * (A - B)  # the direction vector the wrong way round
+
+
 def _line_from_B(A, B, t):
     return B + (1 - t[..., None]) * (A - B)
 
@@ -123,6 +127,8 @@ PLANTED = [
     Planted("line_from_B", "line.parametric", _line_from_B,
             ("line.parametric:starts_at_A", "line.parametric:accuracy"),
             "B + (1 - t)(A - B): equal in exact arithmetic, but P(0) is not A"),
+    Planted("line_backwards", "line.parametric", _line_backwards,
+            ("line.parametric:seed_examples", "line.parametric:accuracy"), "A + t(A - B): runs away from B"),
     float32_inside("line.parametric", ("line.parametric:blending_form_agrees", "line.parametric:accuracy")),
 ]
 PLANTED += [nan_swallowed(fid) for fid in (
