@@ -64,7 +64,8 @@ def skip_if_flushed(target, case: dict) -> None:
 def in_domain(formula: Formula, ex: dict, dtype) -> bool:
     """Inside the formula's float domain: its own rule, and no exact value (result or scale)
     beyond the dtype's range (there an overflow to inf is the right answer, not an error)."""
-    if formula.domain is not None and not formula.domain(**ex):
+    domain = formula.domain_for(dtype)
+    if domain is not None and not domain(**ex):
         return False
     if formula.exact_output:
         return True

@@ -89,6 +89,10 @@ class Formula:
     notes: str = ""
     domain: Callable[..., bool] | None = None  # exact inputs -> in the formula's float domain?
     dtype_oracle: Callable[..., Any] | None = None  # dtype -> oracle, where the answer depends on it
+    dtype_domain: Callable[..., Any] | None = None  # dtype -> domain, where the domain depends on u
+
+    def domain_for(self, dtype) -> Callable[..., bool] | None:
+        return self.dtype_domain(dtype) if self.dtype_domain is not None else self.domain
 
     def oracle_for(self, dtype) -> Callable[..., Any]:
         return self.dtype_oracle(dtype) if self.dtype_oracle is not None else self.oracle

@@ -32,6 +32,15 @@ def unit_rule(name: str) -> str:
     return UNIT_RULE.format(name=name)
 
 
+def unit_domain(name: str):
+    """dtype -> domain: the input ``name`` is unit to that dtype's accuracy."""
+    def for_dtype(dtype):
+        u = unit_roundoff(dtype)
+        return lambda **ex: is_unit(ex[name], u)
+
+    return for_dtype
+
+
 # --- the unit check ------------------------------------------------------------------------
 
 def unit_check_tolerance() -> int:
@@ -45,14 +54,8 @@ def unit_check_tolerance() -> int:
     return 2 * C.UNIT_TOL + 4
 
 
-# The spec's unit rule depends on u, but a Formula's ``domain`` is given the exact inputs only,
-# not the dtype. The domains below use float32's u, the loosest: a float64 n that is unit only to
-# float32 accuracy counts as in the domain although impl rejects it in float64. The strategies
-# never make such vectors (their unit vectors are rounded from float64 ones).
-_DOMAIN_U = Fraction(unit_roundoff("float32"))
-
-
-def is_unit(n, u=_DOMAIN_U) -> bool:
+# The unit rule depends on u: a float64 n must be unit to float64 accuracy (dtype_domain).
+def is_unit(n, u) -> bool:
     """|(|n| - 1)| <= UNIT_TOL u, decided exactly: (1 - t)^2 <= n.n <= (1 + t)^2."""
     t = C.UNIT_TOL * Fraction(u)
     s = vdot(n, n)
@@ -132,7 +135,7 @@ register(Formula(
     oracle=_residual,
     tolerance=_offset_tolerance("X", "A"),
     conventions=(C.AFFINE_TYPES, C.UNIT_NORMAL),
-    domain=lambda X, A, n: is_unit(n),
+    dtype_domain=unit_domain("n"),
     bad_input=(("n", unit_rule("n")),),
     notes="The seed's why: X - A is a vector of the plane (A is in it) iff it is orthogonal to n. "
           "With a unit n the residual is the signed distance of X from the plane "
@@ -184,7 +187,7 @@ register(Formula(
     oracle=_contains_oracle_for("float64"),
     dtype_oracle=_contains_oracle_for,
     conventions=(C.AFFINE_TYPES, C.UNIT_NORMAL),
-    domain=lambda X, A, n: is_unit(n),
+    dtype_domain=unit_domain("n"),
     nan_policy="raise",
     differentiable=False,
     bad_input=(("n", unit_rule("n")), ("X", "must be finite (membership is a yes/no question)")),
@@ -391,7 +394,7 @@ register(Formula(
     oracle=_mirror,
     tolerance=_mirror_tolerance(),
     conventions=(C.UNIT_NORMAL,),
-    domain=lambda v, n: is_unit(n),
+    dtype_domain=unit_domain("n"),
     bad_input=(("n", unit_rule("n")),),
     errata=(Erratum(
         key="seed-mirror-is-half-turn",
@@ -423,7 +426,7 @@ register(Formula(
     oracle=_reflect,
     tolerance=_mirror_tolerance(),
     conventions=(C.UNIT_NORMAL,),
-    domain=lambda v, n: is_unit(n),
+    dtype_domain=unit_domain("n"),
     bad_input=(("n", unit_rule("n")),),
     notes="The linear map I - 2nn^T (a Householder reflection, det -1): an involution that preserves "
           "length, fixes the vectors of the plane and negates n. It is the negative of the seed's "
@@ -450,7 +453,7 @@ register(Formula(
     oracle=_point_distance,
     tolerance=_offset_tolerance("Q", "B"),
     conventions=(C.AFFINE_TYPES, C.UNIT_NORMAL),
-    domain=lambda Q, B, n: is_unit(n),
+    dtype_domain=unit_domain("n"),
     bad_input=(("n", unit_rule("n")),),
     errata=(Erratum(
         key="seed-plane-distance-size",
@@ -499,7 +502,7 @@ register(Formula(
         scale=_line_distance_scale,
     ),
     conventions=(C.AFFINE_TYPES, C.UNIT_NORMAL),
-    domain=lambda Q, B, w: is_unit(w),
+    dtype_domain=unit_domain("w"),
     bad_input=(("w", unit_rule("w") + "; the zero vector is no direction"),),
     notes="For an exactly unit w, |v_perp| = |w x v| = sqrt(|v|^2 - (w.v)^2); the spec's exact value "
           "is |w x v| for the w given (for a w off unit by e = |w|^2 - 1 the seed's |v - (w.v)w| "
