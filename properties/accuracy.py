@@ -74,8 +74,9 @@ def in_domain(formula: Formula, ex: dict, dtype) -> bool:
     return all(abs(X.to_fraction(v) if not isinstance(v, bool) else 0) <= fmax for v in vals)
 
 
-def measure(formula: Formula, case: dict, got, expected=None, flush: bool = False) -> float:
-    """Error of ``got`` in units of the bound (worst component); raises Violation above 1."""
+def measure(formula: Formula, case: dict, got, expected=None, flush: bool = False) -> float | None:
+    """Error of ``got`` in units of the bound (worst component; None for exact outputs, which are
+    right or wrong); raises Violation above 1."""
     dtype = dtype_of(case)
     ex = exact_inputs(formula, case)
     exp = formula.oracle_for(dtype)(**ex) if expected is None else expected
@@ -89,7 +90,7 @@ def measure(formula: Formula, case: dict, got, expected=None, flush: bool = Fals
                 raise Violation(f"component {i}: got {h!r}, the spec says {w!r}", math.inf)
         if len(have) != len(want):
             raise Violation(f"got {len(have)} components, expected {len(want)}", math.inf)
-        return 0.0
+        return None  # exact: no error to measure
     got = np.asarray(got)
     if got.dtype != dtype:
         raise Violation(f"dtype not preserved: {dtype} in, {got.dtype} out", math.inf)

@@ -127,4 +127,4 @@ def test_jit_is_accurate(formula):
     names = list(case)
     jitted = jax.jit(lambda *a: fn(**dict(zip(names, a))))
     got = np.asarray(jitted(*[jnp.asarray(case[n]) for n in names]))
-    assert measure(formula, case, got) <= 1
+    assert (measure(formula, case, got) or 0) <= 1  # measure raises Violation past the bound
