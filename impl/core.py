@@ -103,3 +103,57 @@ def unit_roundoff(xp, dtype) -> float:
 def lastdot(xp, a, b):
     """Sum over the last axis of a * b: the plain dot product, batched."""
     return xp.sum(a * b, axis=-1)
+
+
+def _native(x):
+    """The array's own library where it has frexp/ldexp (numpy, jax.numpy, torch), else None."""
+    if array_api_compat.is_torch_array(x):
+        import torch
+
+        return torch
+    if array_api_compat.is_jax_array(x):
+        import jax.numpy as jnp
+
+        return jnp
+    if array_api_compat.is_numpy_array(x):
+        return np
+    return None
+
+
+def _binade_steps(bits: int):
+    # powers of two whose greedy sums reach every exponent of the format (2^k stays normal)
+    return (512, 512, 256, 128, 64, 32, 16, 8, 4, 2, 1) if bits == 53 else (64, 64, 32, 16, 8, 4, 2, 1)
+
+
+def to_binade(xp, P):
+    """(P * 2^-E, 2^E) per row (last axis), E chosen so that max|P_i| 2^-E lies in [1, 2).
+
+    Exact: only powers of two multiply (frexp/ldexp where the library has them, else a binary
+    search on the exponent), never a division (XLA divides through a reciprocal that flushes to
+    zero near the top of the range). A component underflows only where its share of the row,
+    P_i / max|P_j|, is itself below the smallest normal. Rows that are 0 or not finite are left
+    as they are (2^E = 1)."""
+    m = xp.max(xp.abs(P), axis=-1, keepdims=True)
+    lib = _native(P)
+    if lib is not None:
+        _, e = lib.frexp(m)  # m = f 2^e, f in [0.5, 1)
+        ok = (m > 0) & xp.isfinite(m)
+        E = xp.where(ok, e - 1, xp.zeros_like(e))
+        # Multiply by the factors rather than ldexp(P, .): torch 2.13's ldexp has a zero gradient
+        # for negative exponents. Two factors 2^(-h), 2^(h - E), each normal, so none leaves the
+        # range.
+        h = E // 2
+        one = xp.ones_like(m)
+        scaled = P * lib.ldexp(one, -h) * lib.ldexp(one, h - E)
+        inv = lib.ldexp(one, h) * lib.ldexp(one, E - h)
+        return scaled, inv[..., 0]
+    bits = 53 if float(xp.finfo(P.dtype).eps) == 2.0 ** -52 else 24
+    one = xp.ones_like(m)
+    inv = one
+    for k in _binade_steps(bits):
+        down = m >= 2.0 ** k
+        up = (m < 2.0 ** (1 - k)) & (m > 0)
+        f = xp.where(down, 2.0 ** -k * one, xp.where(up, 2.0 ** k * one, one))
+        g = xp.where(down, 2.0 ** k * one, xp.where(up, 2.0 ** -k * one, one))
+        P, m, inv = P * f, m * f, inv * g
+    return P, inv[..., 0]

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from cgconform.spec.errors import DomainError
 
-from .core import asarrays, implements, is_traced, lastdot, need_shape, reject, unit_roundoff
+from .core import asarrays, implements, is_traced, lastdot, need_shape, reject, to_binade, unit_roundoff
 
 __all__ = ["dot", "cross", "norm", "distance", "normalize", "angle", "perpendicular",
            "vector_projection", "scalar_projection"]
@@ -37,25 +37,10 @@ def cross(P, Q):
     return _cross(xp, P, Q)
 
 
-# Power-of-two rescaling (after Blue): for max|P_i| below LO the vector is multiplied by UP,
-# above HI by DOWN, so that the squares of the largest component lie where neither overflow nor
-# underflow (even flushed to zero) can cost more than u relative: LO^2 >= tiny / u. Powers of
-# two scale exactly, and division by max|P_i| is avoided (XLA computes it through a reciprocal
-# that flushes to zero near the top of the range).
-_BLUE = {  # mantissa bits -> (LO, HI, UP, DOWN)
-    53: (2.0 ** -480, 2.0 ** 500, 2.0 ** 600, 2.0 ** -600),
-    24: (2.0 ** -50, 2.0 ** 60, 2.0 ** 100, 2.0 ** -70),
-}
-
-
 def _scaled(xp, P):
-    """(P * f, 1 / f) with f a power of two that puts max |P_i| in [LO, HI] (f = 1 for NaN)."""
-    bits = 53 if float(xp.finfo(P.dtype).eps) == 2.0 ** -52 else 24
-    lo, hi, up, down = _BLUE[bits]
-    m = xp.max(xp.abs(P), axis=-1, keepdims=True)
-    one = xp.ones_like(m)
-    f = xp.where(m < lo, up * one, xp.where(m > hi, down * one, one))
-    return P * f, 1 / f[..., 0]
+    """(P * 2^-E, 2^E) with max |P_i| 2^-E in [1, 2) (core.to_binade): the squares can neither
+    overflow nor lose anything that matters, and directions keep every representable component."""
+    return to_binade(xp, P)
 
 
 def _sqrt_sumsq(xp, s):

@@ -9,7 +9,7 @@ from __future__ import annotations
 from cgconform.spec.errors import DomainError
 from cgconform.spec.planes import contains_tolerance, convex_tolerance, unit_check_tolerance, unit_rule
 
-from .core import asarrays, implements, is_traced, lastdot, need_shape, reject, unit_roundoff
+from .core import asarrays, implements, is_traced, lastdot, need_shape, reject, to_binade, unit_roundoff
 from .euclid import _cross, _norm
 
 __all__ = ["plane_point", "plane_residual", "plane_contains", "line_explicit", "polygon_convex",
@@ -47,26 +47,10 @@ def _overflowed(xp, d, a, b):
     return xp.isinf(d) & xp.isfinite(a) & xp.isfinite(b)
 
 
-def _binade_steps(dtype_bits):
-    # powers of two whose greedy sums reach every exponent of the format (2^k stays normal)
-    return (512, 512, 256, 128, 64, 32, 16, 8, 4, 2, 1) if dtype_bits == 53 else (64, 64, 32, 16, 8, 4, 2, 1)
-
-
 def _to_binade(xp, P):
-    """P * 2^-E per row (last axis), E chosen so that max|P_i| 2^-E lies in [1, 2): exact, as only
-    powers of two multiply, found by a binary search on the exponent (no division: XLA divides
-    through a reciprocal that flushes to zero near the top of the range). Rows that are 0 or not
-    finite stay as they are. For the predicates, whose answers only need directions and whose
-    underflow allowance is tiny * max|P_i| (spec.planes)."""
-    bits = 53 if float(xp.finfo(P.dtype).eps) == 2.0 ** -52 else 24
-    m = xp.max(xp.abs(P), axis=-1, keepdims=True)
-    for k in _binade_steps(bits):
-        down = m >= 2.0 ** k
-        up = m < 2.0 ** (1 - k)
-        f = xp.where(down, 2.0 ** -k * xp.ones_like(m), xp.where(up & (m > 0), 2.0 ** k * xp.ones_like(m),
-                                                                  xp.ones_like(m)))
-        P, m = P * f, m * f
-    return P
+    """P scaled exactly to max component in [1, 2) (core.to_binade). For the predicates, whose
+    answers only need directions and whose underflow allowance is tiny * max|P_i| (spec.planes)."""
+    return to_binade(xp, P)[0]
 
 
 def _offset(xp, X, A, n):

@@ -35,10 +35,23 @@ def exact_inputs(formula: Formula, case: dict) -> dict:
     return out
 
 
-def bound_of(formula: Formula, dtype, scale, flush: bool = False) -> float:
-    """c * (u * scale + eta), as an mpf."""
+def bound_of(formula: Formula, dtype, scale, flush: bool = False, eta_factor=1) -> float:
+    """c * (u * scale + eta * eta_factor), as an mpf."""
     tol = formula.tolerance
-    return X.MP.mpf(tol.c) * (X.MP.mpf(X.unit_roundoff(dtype)) * X.to_mp(scale) + X.MP.mpf(X.eta(dtype, flush)))
+    return X.MP.mpf(tol.c) * (X.MP.mpf(X.unit_roundoff(dtype)) * X.to_mp(scale)
+                              + X.MP.mpf(X.eta(dtype, flush)) * X.to_mp(eta_factor))
+
+
+def component_bounds(formula: Formula, ex: dict, dtype, flush: bool = False) -> list:
+    """The spec's bound for every output component at exact inputs ``ex`` (mpf list): the one
+    place where laws get the bounds they compose."""
+    tol = formula.tolerance
+    scales = flat(tol.scale(**ex))
+    etas = flat(tol.eta_scale(**ex)) if tol.eta_scale is not None else [1]
+    n = max(len(scales), len(etas), len(flat(formula.oracle_for(dtype)(**ex))))
+    scales = scales * n if len(scales) == 1 else scales
+    etas = etas * n if len(etas) == 1 else etas
+    return [bound_of(formula, dtype, s, flush, e) for s, e in zip(scales, etas)]
 
 
 def flushes(target) -> bool:
@@ -101,9 +114,9 @@ def measure(formula: Formula, case: dict, got, expected=None, flush: bool = Fals
         scales = scales * len(want)
     if len(have) != len(want):
         raise Violation(f"got shape {got.shape}, expected {len(want)} components", math.inf)
+    bounds = component_bounds(formula, ex, dtype, flush)
     worst, detail = 0.0, ""
-    for i, (h, w, s) in enumerate(zip(have, want, scales)):
-        b = bound_of(formula, dtype, s, flush)
+    for i, (h, w, s, b) in enumerate(zip(have, want, scales, bounds)):
         if not math.isfinite(h):
             ratio = math.inf
         else:

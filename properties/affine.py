@@ -7,9 +7,10 @@ from hypothesis import strategies as st
 
 from cgconform.spec import get
 from cgconform.spec.affine import KINDS, TYPE_OPS, weight_tolerance
+from cgconform.spec import exact as X
 from cgconform.spec.exact import to_fraction, unit_roundoff
 
-from .accuracy import accuracy_law, call_in_domain, eta_for, examples_law, nan_law, rejects_law
+from .accuracy import accuracy_law, call_in_domain, eta_for, examples_law, in_domain, nan_law, rejects_law
 from .law import OutOfDomain, Violation, law
 from .strategies import case, cast, floats, pairs, parameters, scalars, vectors
 
@@ -162,8 +163,10 @@ rejects_law("affine.combination", _bad_weights, "weights", "must sum to 1 (a poi
 def _frame_independent(target, c):
     w, pts, T = c["weights"], c["points"], c["T"]
     moved = (pts.astype(np.float64) + T.astype(np.float64)).astype(pts.dtype)
-    if not np.all(np.isfinite(moved)):
-        raise OutOfDomain("translation overflows")
+    f = get("affine.combination")
+    if not np.all(np.isfinite(moved)) or not all(
+            in_domain(f, {"weights": X.fractions_of(w), "points": X.fractions_of(p)}, w.dtype) for p in (pts, moved)):
+        raise OutOfDomain("the translation or a combination's terms overflow")
     a = target.call("affine.combination", weights=w, points=pts).astype(np.float64)
     b = target.call("affine.combination", weights=w, points=moved).astype(np.float64)
     s = sum((to_fraction(x) for x in w), to_fraction(0))

@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 from cgconform.spec import exact as X
 from cgconform.spec import get
 
-from .accuracy import accuracy_law, call_in_domain, eta_for, examples_law, nan_law, rejects_law
+from .accuracy import (accuracy_law, call_in_domain, component_bounds, eta_for, examples_law, flushes, nan_law,
+                       rejects_law)
 from .law import OutOfDomain, Violation, law
 from .strategies import case, cast, full_mantissas, nonzero_vectors, pairs, vectors
 
@@ -313,9 +314,8 @@ def _residual_perp(target, c):
         raise Violation(f"proj = {p.tolist()}", math.inf)
     # exact A . B - p . B = (proj_exact - p) . B: at most sum_i bound_i |B_i|
     r = abs(X.vdot(X.vsub(ex["A"], X.fractions_of(p)), ex["B"]))
-    u, eta = X.unit_roundoff(A.dtype), eta_for(target, A.dtype)
-    scale = f.tolerance.scale(**ex)
-    bound = sum((Fraction(f.tolerance.c) * (Fraction(u) * X.to_fraction(s) + Fraction(eta)) * abs(b) for s, b in zip(scale, ex["B"])), Fraction(0))
+    bounds = component_bounds(f, ex, A.dtype, flushes(target))
+    bound = sum((X.to_fraction(bi) * abs(b) for bi, b in zip(bounds, ex["B"])), Fraction(0))
     return _check_exact(r, bound, "(A - proj_B A) . B")
 
 
@@ -342,8 +342,7 @@ def _cross_and_bound(target, c):
     fmax = X.fmt(c["P"].dtype)[2]
     if any(abs(s) > fmax for s in f.tolerance.scale(**ex)):
         raise OutOfDomain("products overflow")
-    u, eta = Fraction(X.unit_roundoff(c["P"].dtype)), Fraction(eta_for(target, c["P"].dtype))
-    bounds = [Fraction(f.tolerance.c) * (u * s + eta) for s in f.tolerance.scale(**ex)]
+    bounds = [X.to_fraction(b) for b in component_bounds(f, ex, c["P"].dtype, flushes(target))]
     if not np.all(np.isfinite(R)):
         raise Violation(f"P x Q = {R.tolist()}", math.inf)
     return [X.to_fraction(x) for x in R.tolist()], ex, bounds

@@ -17,7 +17,7 @@ from cgconform.spec import get
 from cgconform.spec.errors import DomainError
 from cgconform.spec.exact import MP, to_fraction, to_mp, unit_roundoff, vcross, vdot, vnorm, vsub
 
-from .accuracy import (accuracy_law, bound_of, call_in_domain, flat, flushes, in_domain, nan_law,
+from .accuracy import (accuracy_law, bound_of, call_in_domain, component_bounds, flat, flushes, in_domain, nan_law,
                        rejects_law, skip_if_flushed)
 from .law import OutOfDomain, Violation, dtype_of, law
 from .strategies import _exp_range, case, cast, floats, pairs, parameters, scalars, unit_vectors, vectors
@@ -46,7 +46,7 @@ def _bound(fid, target, dtype, **ex):
     f = get(fid)
     if not in_domain(f, ex, dtype):
         raise OutOfDomain(f"{fid} out of its domain")
-    return [bound_of(f, dtype, s, flushes(target)) for s in flat(f.tolerance.scale(**ex))]
+    return component_bounds(f, ex, dtype, flushes(target))
 
 
 def _finite(*arrays):

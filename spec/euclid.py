@@ -236,8 +236,11 @@ register(Formula(
         c=8.0,
         condition=r"kappa = \sum|A_i B_i| / |A \cdot B|",
         why="B is normalised first (4u per component), then a dot product (3u): 7u of sum|A_i B_i|/|B| "
-            "to first order",
+            "to first order. A component of b = B/|B| that underflows (B's components spanning more "
+            "than the exponent range) loses up to eta, which A then multiplies: eta (1 + sum|A_i|). "
+            "Forming A . B first would avoid that but overflows where the answer does not",
         scale=lambda A, B: to_mp(vdot(vabs(A), vabs(B))) / vnorm(B),
+        eta_scale=lambda A, B: 1 + sum(abs(a) for a in A),
     ),
     domain=lambda A, B: any(x != 0 for x in B),
     bad_input=(("B", "must be a nonzero vector"),),
@@ -263,7 +266,9 @@ register(Formula(
         c=13.0,
         condition=r"kappa_i = (\sum_j|A_j B_j|) |B_i| / (|B|^2 |proj_i|)",
         why="b = B/|B| (4u per component), A . b (7u of sum|A_j B_j|/|B|), times b_i (4u + u): 12u "
-            "of sum|A_j B_j| |B_i| / |B|^2 to first order",
+            "of sum|A_j B_j| |B_i| / |B|^2 to first order. Underflow in b (eta each) is multiplied "
+            "by A: eta (1 + sum|A_j|), as for the scalar projection",
+        eta_scale=lambda A, B: 1 + sum(abs(a) for a in A),
         scale=lambda A, B: [vdot(vabs(A), vabs(B)) * abs(b) / vdot(B, B) for b in B],
     ),
     domain=lambda A, B: any(x != 0 for x in B),

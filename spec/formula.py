@@ -34,7 +34,7 @@ class Output:
 class Tolerance:
     """Accuracy required of a float output, per component ``i``:
 
-        |computed_i - exact_i| <= c * (u * scale_i + eta)
+        |computed_i - exact_i| <= c * (u * scale_i + eta * eta_scale_i)
 
     ``u`` is the dtype's unit roundoff, ``eta`` its smallest subnormal (the absolute error an
     underflowing operation may add). ``scale_i`` is ``|exact_i| * kappa_i``: the magnitude that
@@ -47,6 +47,9 @@ class Tolerance:
     condition: str  # kappa in words/LaTeX, shown by `spec show`
     why: str  # where c comes from
     scale: Callable[..., Any]  # exact inputs -> scale per component (mpf or Fraction)
+    # exact inputs -> factor on eta per component, where the algorithm multiplies an underflowed
+    # intermediate by something large (None: 1, an underflow costs eta once)
+    eta_scale: Callable[..., Any] | None = None
 
 
 @dataclass(frozen=True)

@@ -128,3 +128,24 @@ def test_jit_is_accurate(formula):
     jitted = jax.jit(lambda *a: fn(**dict(zip(names, a))))
     got = np.asarray(jitted(*[jnp.asarray(case[n]) for n in names]))
     assert (measure(formula, case, got) or 0) <= 1  # measure raises Violation past the bound
+
+
+@pytest.mark.parametrize("backend", ["jax", "torch"])
+@pytest.mark.parametrize("magnitude", [1e-300, 1.0, 1e300])
+def test_norm_gradient_at_any_magnitude(backend, magnitude):
+    """d|P|/dP = P/|P| for tiny and huge vectors too (the exact power-of-two rescaling must not
+    cut the gradient: torch 2.13's ldexp has a zero gradient for negative exponents)."""
+    mod = _backend(backend)
+    from cgconform.impl import norm
+
+    P = np.array([3.0, 4.0, 0.0]) * magnitude
+    want = np.array([0.6, 0.8, 0.0])
+    if backend == "jax":
+        import jax
+
+        got = np.asarray(jax.grad(norm)(mod.asarray(P)))
+    else:
+        x = mod.tensor(P, requires_grad=True)
+        norm(x).backward()
+        got = x.grad.numpy()
+    np.testing.assert_allclose(got, want, rtol=8 * 2.0 ** -53, atol=0)
