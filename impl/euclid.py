@@ -110,7 +110,8 @@ PERPENDICULAR_TOL = 6  # units of u * sum|P_i Q_i| (spec: euclid.perpendicular)
 @implements("euclid.perpendicular")
 def perpendicular(P, Q):
     """Is P . Q = 0? Float-aware: true when |P . Q| is within the dot product's rounding error
-    (PERPENDICULAR_TOL u sum|P_i Q_i|), so exactly perpendicular inputs always answer True."""
+    (PERPENDICULAR_TOL (u sum|P_i Q_i| + tiny), on P and Q rescaled exactly to max component in
+    [1, 2)), so exactly perpendicular inputs always answer True."""
     xp, (P, Q) = asarrays(P=P, Q=Q)
     need_shape("P", P, (3,))
     need_shape("Q", Q, (3,))
@@ -120,7 +121,8 @@ def perpendicular(P, Q):
     p, _ = _scaled(xp, P)
     q, _ = _scaled(xp, Q)
     u = unit_roundoff(xp, P.dtype)
-    return xp.abs(lastdot(xp, p, q)) <= PERPENDICULAR_TOL * u * lastdot(xp, xp.abs(p), xp.abs(q))
+    tiny = float(xp.finfo(P.dtype).smallest_normal)  # products that underflow (or are flushed)
+    return xp.abs(lastdot(xp, p, q)) <= PERPENDICULAR_TOL * (u * lastdot(xp, xp.abs(p), xp.abs(q)) + tiny)
 
 
 @implements("euclid.scalar_projection")

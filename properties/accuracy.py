@@ -243,9 +243,9 @@ def rejects_law(formula_id: str, strategy, argument: str, rule: str, name="rejec
                 raise Violation(f"the error names {e.argument!r}, not {argument!r}: {e}") from None
             return None
         except TargetError as e:
-            if isinstance(e.original, (ValueError, ArithmeticError)):
+            if not getattr(target, "strict_errors", False) and isinstance(e.original, (ValueError, ArithmeticError)):
                 return None  # another library's own error: rejected, reported as behaviour
-            raise
+            raise Violation(f"bad input ({argument}: {rule}) raised {e}, not a DomainError naming {argument!r}") from None
         arr = np.asarray(got, dtype=float)
         if np.all(np.isnan(arr)):
             return None

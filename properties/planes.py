@@ -341,6 +341,7 @@ def _off_plane(target, c):
         X = (A + t * n).astype(A.dtype)
     _finite(X)
     case_ = {"X": X, "A": A, "n": n}
+    skip_if_flushed(target, case_)
     f = get("plane.contains")
     if f.oracle_for(A.dtype)(X=_fr(X), A=_fr(A), n=_fr(n)) is not False:
         raise OutOfDomain("t within rounding of |A|: the spec accepts either answer")
@@ -737,6 +738,7 @@ def _signed_across(target, c):
     B, n, t = c["B"], c["n"], c["t"]
     dt = B.dtype
     Q, e = _rounding_of_step(B, t, n, dt)
+    skip_if_flushed(target, {"Q": Q})
     nf = _fr(n)
     b = _bound("plane.point_distance", target, dt, Q=_fr(Q), B=_fr(B), n=nf)[0]
     d = call_in_domain(target, get("plane.point_distance"), {"Q": Q, "B": B, "n": n})
@@ -788,6 +790,7 @@ def _on_line(target, c):
     B, w, t = c["B"], c["w"], c["t"]
     dt = B.dtype
     Q, e = _rounding_of_step(B, t, w, dt)
+    skip_if_flushed(target, {"Q": Q})
     wf = _fr(w)
     b = _bound("line.point_distance", target, dt, Q=_fr(Q), B=_fr(B), w=wf)[0]
     d = call_in_domain(target, get("line.point_distance"), {"Q": Q, "B": B, "w": w})
@@ -803,6 +806,7 @@ def _along_line(target, c):
     Q, B, w, t = c["Q"], c["B"], c["w"], c["t"]
     dt = B.dtype
     Q2, e = _rounding_of_step(Q, t, w, dt)
+    skip_if_flushed(target, {"Q": Q2})
     wf, Bf = _fr(w), _fr(B)
     b1 = _bound("line.point_distance", target, dt, Q=_fr(Q), B=Bf, w=wf)[0]
     b2 = _bound("line.point_distance", target, dt, Q=_fr(Q2), B=Bf, w=wf)[0]

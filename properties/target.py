@@ -34,6 +34,9 @@ class Target:
     name = "target"
     version = ""
     flushes_subnormals = False  # FTZ/DAZ arithmetic; see properties.accuracy.flushes
+    # cgconform's own impl must reject bad input with a DomainError naming the argument; another
+    # library's own exceptions count as rejecting (reported as behaviour)
+    strict_errors = False
     conventions = "cgconform canonical (spec/conventions.py)"
 
     def ops(self) -> dict[str, Callable]:
@@ -114,6 +117,8 @@ def probe_flush(backend: str) -> bool:
 class ImplTarget(Target):
     """cgconform's own impl, on one backend."""
 
+    strict_errors = True
+
     def __init__(self, backend: str = "numpy"):
         if backend not in BACKENDS:
             raise ValueError(f"unknown backend {backend!r}; one of {BACKENDS}")
@@ -183,6 +188,8 @@ class OverrideTarget(Target):
         self.overrides = overrides
         self.name = name
         self.version = base.version
+        self.flushes_subnormals = base.flushes_subnormals
+        self.strict_errors = base.strict_errors
 
     def ops(self):
         ops = dict(self.base._ops())

@@ -44,6 +44,8 @@ register(Formula(
     examples=(
         Example({"B": [2, 1, 0], "A": [1, 2, 0]}, [1, -1, 0], "seed: A=[1,2,0], B=[2,1,0], P=(1,-1,0)"),
         Example({"B": [1, -1, 0], "A": [0, 0, 0]}, [1, -1, 0], "seed: the same vector from A=[0,0,0], B=[1,-1,0]"),
+        Example({"B": [-1, 1, -1], "A": [1, 0, 0]}, [-2, 1, -1], "seed: AC = C - A, corrected (seed-ac-difference)"),
+        Example({"B": [1, 1, 1], "A": [1, 0, 0]}, [0, 1, 1], "seed: AB = B - A = (0,1,1)"),
     ),
     bad_input=(("B", "must have shape (..., 3)"),),
 ))
@@ -192,8 +194,10 @@ register(Formula(
     tolerance=Tolerance(
         c=1.0,
         condition=r"kappa_j = n \sum_i |a_i||A_{ij}| / |\sum_i a_i A_{ij}| (large when the terms cancel)",
-        why="recursive summation of n products: |error| <= gamma_n sum|a_i A_ij| with gamma_n ~ n u",
+        why="recursive summation of n products: |error| <= gamma_n sum|a_i A_ij| with gamma_n ~ n u; "
+            "each of the n products may underflow: n eta",
         scale=_combination_scale,
+        eta_scale=lambda weights, points: len(weights),
     ),
     conventions=(C.AFFINE_TYPES,),
     bad_input=(("weights", "must sum to 1 (a point) or 0 (a vector)"),
@@ -218,7 +222,14 @@ register(Formula(
     inputs=(Arg("A", (3,), "point"), Arg("B", (3,), "point")),
     output=Output("C", (3,), "point"),
     oracle=_midpoint,
-    tolerance=_correctly_rounded(_midpoint),
+    tolerance=Tolerance(
+        c=1.0,
+        condition="kappa = 1",
+        why="0.5 A and 0.5 B are exact above the subnormals, the sum is correctly rounded: u |C|; "
+            "below, each halving may lose eta (the smallest normal where subnormals are flushed): 2 eta",
+        scale=lambda A, B: vabs(_midpoint(A, B)),
+        eta_scale=lambda A, B: 2,
+    ),
     errata=(Erratum(
         key="seed-midpoint-overflow",
         seed_says="ret[i] = (a[i] + b[i]) / 2.f",

@@ -5,7 +5,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from . import conventions as C
-from .exact import MP, to_mp, unit_roundoff, vabs, vcross, vdot, vnorm, vscale, vsub
+from .exact import MP, fmt, to_mp, unit_roundoff, vabs, vcross, vdot, vnorm, vscale, vsub
 from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register
 
 SEC_EUCLID = "Euclidean space: |u| = sqrt(u . u)"
@@ -36,8 +36,9 @@ register(Formula(
         why="three products and two sums, recursively: |error| <= gamma_3 sum|P_i Q_i|, gamma_3 ~ 3u",
         scale=_dot_scale,
     ),
-    examples=(Example({"P": [0, 1, 1], "Q": [-1, 1, -1]}, 0,
-                      "seed: A=[1,0,0], B=[1,1,1], C=[-1,1,-1]; AB . AC = 0(-1) + 1*1 + 1(-1) = 0"),
+    examples=(Example({"P": [0, 1, 1], "Q": [-2, 1, -1]}, 0,
+                      "seed: A=[1,0,0], B=[1,1,1], C=[-1,1,-1]; AB . AC = 0, with AC corrected "
+                      "(erratum seed-ac-difference)"),
               Example({"P": [1, 0, 0], "Q": [0, -1, 0]}, 0, "seed: P'=(1,0,0), Q'=(0,-1,0), P'.Q' = 0")),
 ))
 
@@ -175,16 +176,22 @@ register(Formula(
 ))
 
 
-def perpendicular_tol(P, Q, u):
-    return 6 * Fraction(u) * vdot(vabs(P), vabs(Q))
+def perpendicular_tol(P, Q, u, tiny):
+    """6 (u sum|P_i Q_i| + tiny max|P| max|Q|): the dot product's rounding, and its underflow
+    (impl works on P, Q rescaled exactly to max component in [1, 2), where an underflowing
+    product loses at most tiny; in the inputs' units that is below tiny max|P| max|Q|)."""
+    mp, mq = max(abs(x) for x in P), max(abs(x) for x in Q)
+    return 6 * (Fraction(u) * vdot(vabs(P), vabs(Q)) + Fraction(tiny) * mp * mq)
 
 
-def _perpendicular_oracle_for(u):
+def _perpendicular_oracle_for(dtype):
+    u, tiny = unit_roundoff(dtype), 2.0 ** fmt(dtype)[1]
+
     def oracle(P, Q):
         d = vdot(P, Q)
         if d == 0:
             return True
-        if abs(d) > 2 * perpendicular_tol(P, Q, u):
+        if abs(d) > 2 * perpendicular_tol(P, Q, u, tiny):
             return False
         return None  # within rounding of 0: either answer is right
 
@@ -194,7 +201,7 @@ def _perpendicular_oracle_for(u):
 def _perpendicular(P, Q):
     """Exact answer where it is decided; None (either) within twice the tolerance of 0. The
     tolerance depends on the dtype (dtype_oracle); without one, float64's."""
-    return _perpendicular_oracle_for(unit_roundoff("float64"))(P, Q)
+    return _perpendicular_oracle_for("float64")(P, Q)
 
 
 register(Formula(
@@ -206,14 +213,22 @@ register(Formula(
     inputs=(Arg("P", (3,), "vector"), Arg("Q", (3,), "vector")),
     output=Output("perpendicular", (), "bool"),
     oracle=_perpendicular,
-    dtype_oracle=lambda dtype: _perpendicular_oracle_for(unit_roundoff(dtype)),
+    dtype_oracle=_perpendicular_oracle_for,
     nan_policy="raise",
     differentiable=False,
     bad_input=(("P", "must be finite"),),
-    examples=(Example({"P": [0, 1, 1], "Q": [-1, 1, -1]}, True,
-                      "seed: A=[1,0,0], B=[1,1,1], C=[-1,1,-1]: AB and AC are perpendicular"),),
+    examples=(Example({"P": [0, 1, 1], "Q": [-2, 1, -1]}, True,
+                      "seed: A=[1,0,0], B=[1,1,1], C=[-1,1,-1]: AB and AC are perpendicular "
+                      "(AC corrected, erratum seed-ac-difference)"),),
+    errata=(Erratum(
+        key="seed-ac-difference",
+        seed_says="AC = C - A = [-1,1,-1] - [1,0,0] = (-1,1,-1)",
+        correct="AC = (-2,1,-1); AB . AC = 0(-2) + 1*1 + 1(-1) = 0, so the conclusion stands",
+        why="-1 - 1 = -2: the seed subtracted only in the y and z components",
+    ),),
     notes="A computed dot product of exactly perpendicular vectors is rarely exactly 0, so the test "
-          "is |P . Q| <= 6 u sum|P_i Q_i| (of the vectors rescaled by powers of two, exactly): exactly "
+          "is |P . Q| <= 6 (u sum|P_i Q_i| + tiny) (of the vectors rescaled exactly to max component "
+          "in [1, 2); tiny the smallest normal, for products that underflow): exactly "
           "perpendicular inputs always give True; |P . Q| beyond twice that always gives False; in "
           "between either answer is right. The zero vector is perpendicular to everything.",
 ))

@@ -85,6 +85,8 @@ def round_to(x: Exact, dtype) -> float:
         e -= 1
     q = Fraction(2) ** (max(e, emin) - p + 1)
     n = round(r / q)  # Fraction.__round__ rounds half to even
+    if n == 0:
+        return -0.0 if r < 0 else 0.0  # IEEE keeps the sign of an underflowed result
     v = n * q
     # overflow: beyond max + half an ulp rounds to infinity
     if abs(v) > fmax:

@@ -45,7 +45,16 @@ def test_seed_cross_basis_fails_for_parallel_vectors():
     assert vdot(R, vcross(P, Q)) == 0  # det[P, Q, R] = R . (P x Q)
 
 
+def test_seed_ac_difference():
+    """seed-ac-difference: C - A for A = [1,0,0], C = [-1,1,-1] is (-2,1,-1), not the seed's
+    (-1,1,-1) (affine.point_difference:seed_examples holds impl to the corrected value)."""
+    from cgconform.impl import point_difference
+
+    assert point_difference([-1, 1, -1], [1, 0, 0]).tolist() == [-2, 1, -1]
+    assert vdot([0, 1, 1], [-2, 1, -1]) == 0  # the seed's conclusion still holds
+
+
 def test_every_erratum_without_a_literal_has_its_own_test():
-    own = {"seed-cross-example", "seed-cross-basis"}
+    own = {"seed-cross-example", "seed-cross-basis", "seed-ac-difference"}
     for f, e in ERRATA:
         assert e.literal or e.key in own, f"{e.key}: no planted literal and no test here"

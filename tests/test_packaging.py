@@ -2,6 +2,7 @@
 site-packages."""
 import importlib
 import importlib.metadata as md
+import shutil
 import subprocess
 import sys
 import zipfile
@@ -17,9 +18,13 @@ def test_namespace_packages():
 def test_wheel_holds_only_the_cgconform_namespace(tmp_path):
     """Build the wheel a user would install and look inside: every module is under cgconform/."""
     root = Path(__file__).resolve().parent.parent
+    src = tmp_path / "src"  # build from a copy: the checkout gets no build/ folder
+    shutil.copytree(root, src, ignore=shutil.ignore_patterns(".venv", ".git", "build", "report", "*.egg-info",
+                                                             "__pycache__"))
+    out = tmp_path / "wheel"
     subprocess.run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "--no-build-isolation",
-                    "-w", str(tmp_path), str(root)], check=True, capture_output=True)
-    (wheel,) = tmp_path.glob("cgconform-*.whl")
+                    "-w", str(out), str(src)], check=True, capture_output=True)
+    (wheel,) = out.glob("cgconform-*.whl")
     names = zipfile.ZipFile(wheel).namelist()
     tops = {n.split("/")[0] for n in names}
     assert tops == {"cgconform", next(t for t in tops if t.endswith(".dist-info"))}, tops
