@@ -3,6 +3,8 @@ the bad-input rules (DESIGN.md: raise ``DomainError`` naming the argument and th
 jit/tracing, where raising is impossible, answer NaN instead)."""
 from __future__ import annotations
 
+import functools
+import inspect
 from typing import Callable
 
 import array_api_compat
@@ -14,11 +16,15 @@ IMPLS: dict[str, Callable] = {}
 
 
 def implements(formula_id: str):
-    """Mark a function (or class) as the reference implementation of a spec ID."""
+    """Mark a function (or class) as the reference implementation of a spec ID. Functions are
+    wrapped so that inputs whose batch dimensions do not broadcast get a DomainError naming the
+    argument (the spec's Arg records say which trailing dimensions are the core)."""
 
     def mark(obj):
         if formula_id in IMPLS:
             raise ValueError(f"{formula_id!r} is implemented twice")
+        if callable(obj) and not isinstance(obj, type):
+            obj = _batch_checked(formula_id, obj)
         IMPLS[formula_id] = obj
         try:
             obj.__cgconform_id__ = formula_id
@@ -27,6 +33,33 @@ def implements(formula_id: str):
         return obj
 
     return mark
+
+
+def _batch_checked(formula_id: str, fn: Callable) -> Callable:
+    sig = inspect.signature(fn)
+
+    @functools.wraps(fn)
+    def checked(*args, **kwargs):
+        from cgconform.spec import get
+
+        bound = sig.bind(*args, **kwargs).arguments
+        batch, first = (), None
+        for arg in get(formula_id).inputs:
+            if arg.name not in bound or isinstance(bound[arg.name], str):
+                continue
+            x = bound[arg.name]
+            shape = tuple(x.shape) if hasattr(x, "shape") else np.shape(x)
+            if len(shape) < len(arg.shape):
+                continue  # need_shape names it
+            b = shape[:len(shape) - len(arg.shape)]
+            try:
+                batch = np.broadcast_shapes(batch, b)
+            except ValueError:
+                raise DomainError(arg.name, f"batch shape {b} does not broadcast with {batch} of {first}") from None
+            first = first or arg.name
+        return fn(*args, **kwargs)
+
+    return checked
 
 
 def namespace(*arrays):
