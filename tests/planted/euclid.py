@@ -36,6 +36,16 @@ def _distance_eps(A, B):
     return np.sqrt(np.sum(d * d, axis=-1) + A.dtype.type(1e-12))  # "safe" sqrt for gradients
 
 
+def _distance_naive(A, B):
+    return _norm_naive(B - A)
+
+
+def _distance_one_sided(A, B):
+    d = B - A
+    fudge = np.where(np.sum(d, axis=-1) >= 0, 1, 1 + 2 ** -20)  # depends on which point comes first
+    return np.sqrt(np.sum(d * d, axis=-1)) * fudge
+
+
 def _normalize_naive(P):
     return P / np.sqrt(np.sum(P * P, axis=-1))[..., None]
 
@@ -140,12 +150,12 @@ PLANTED = [
     Planted("distance_seed_literal", "euclid.distance", _distance_seed_literal,
             ("euclid.distance:accuracy",), "the seed's Dist: sqrt(dx) dx + dy^2 + dz^2",
             ("float32", "float64"), erratum="seed-dist-parenthesis"),
-    Planted("distance_via_sum_order", "euclid.distance", lambda A, B: _norm_naive(B - A) if True else None,
+    Planted("distance_naive", "euclid.distance", _distance_naive,
             ("euclid.distance:accuracy",), "naive sqrt of the squared differences: overflows"),
     Planted("distance_eps", "euclid.distance", _distance_eps,
             ("euclid.distance:zero_for_same_point", "euclid.distance:accuracy"),
             "sqrt(|d|^2 + eps), the 'gradient-safe' distance: |A, A| != 0"),
-    Planted("distance_one_sided", "euclid.distance", lambda A, B: np.abs(np.sqrt(np.sum((B - A) * (B - A), -1)) + 0 * A[..., 0]) * np.where(np.sum(B - A, -1) >= 0, 1, 1 + 2 ** -20),
+    Planted("distance_one_sided", "euclid.distance", _distance_one_sided,
             ("euclid.distance:symmetric",), "depends on the order of A and B (a sign-dependent fudge)"),
     Planted("normalize_naive", "euclid.normalize", _normalize_naive,
             ("euclid.normalize:accuracy", "euclid.normalize:power_of_two_scaling"),
