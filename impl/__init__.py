@@ -9,3 +9,5 @@ from .affine import (  # noqa: F401
 )
 from .euclid import *  # noqa: F401,F403
 from .planes import *  # noqa: F401,F403
+from .transforms import *  # noqa: F401,F403
+from .projections import *  # noqa: F401,F403

@@ -153,6 +153,24 @@ def _native(x):
     return None
 
 
+def frexp(xp, x):
+    """(f, e) with x = f 2^e, f in [0.5, 1) (0, inf and NaN as the library gives them)."""
+    lib = _native(x)
+    if lib is None:
+        raise TypeError(f"no frexp for {type(x).__name__}")
+    return lib.frexp(x)
+
+
+def times_pow2(xp, x, E):
+    """x 2^E for an integer array E, by two power-of-two factors that are each normal (so that
+    neither over- nor underflows on its own; the product rounds once, where it underflows).
+    Multiplying rather than ldexp(x, E): torch 2.13's ldexp has a zero gradient for E < 0."""
+    lib = _native(x)
+    h = E // 2
+    one = xp.ones_like(x)
+    return x * lib.ldexp(one, h) * lib.ldexp(one, E - h)
+
+
 def _binade_steps(bits: int):
     # powers of two whose greedy sums reach every exponent of the format (2^k stays normal)
     return (512, 512, 256, 128, 64, 32, 16, 8, 4, 2, 1) if bits == 53 else (64, 64, 32, 16, 8, 4, 2, 1)

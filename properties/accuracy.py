@@ -200,7 +200,7 @@ def nan_law(formula_id: str, strategy):
     formula = get(formula_id)
     from hypothesis import strategies as st
 
-    float_args = [a.name for a in formula.inputs if a.kind not in ("op", "kind")]
+    float_args = [a.name for a in formula.inputs if a.kind not in ("op", "kind", "choice")]
 
     def poisoned(dtype):
         def poison(case, which, pos):
@@ -252,3 +252,42 @@ def rejects_law(formula_id: str, strategy, argument: str, rule: str, name="rejec
         raise Violation(f"bad input ({argument}: {rule}) gave {arr.tolist()!r}: silently wrong")
 
     law(name, formula_id, strategy, f"rejects bad input: {argument} {rule}")(check)
+
+
+# --- helpers for laws that compose several spec bounds --------------------------------------
+
+def exact_of(a):
+    return X.fractions_of(np.asarray(a))
+
+
+def as_mp(x):
+    return X.to_mp(X.to_fraction(x)) if not hasattr(x, "_mpf_") else x
+
+
+def spec_bounds(fid, target, dtype, **ex):
+    """The spec's bound per output component at exact inputs ``ex``; OutOfDomain where the
+    formula's float domain does not reach (an overflowing result or scale)."""
+    f = get(fid)
+    if not in_domain(f, ex, dtype):
+        raise OutOfDomain(f"{fid} out of its domain")
+    return component_bounds(f, ex, dtype, flushes(target))
+
+
+def check_errors(err, bound, what):
+    """err, bound: lists of mpf. Returns the worst ratio, raises Violation above 1."""
+    worst, at = 0.0, 0
+    for i, (e, b) in enumerate(zip(err, bound)):
+        r = math.inf if not X.MP.isfinite(e) else (float(e / b) if b > 0 else (0.0 if e == 0 else math.inf))
+        if r > worst:
+            worst, at = r, i
+    if worst > 1:
+        raise Violation(f"{what}: component {at} off by {float(err[at]):.3g}, bound {float(bound[at]):.3g}", worst)
+    return worst
+
+
+def abs_errors(got, exact):
+    """|got - exact| per component, exactly (mpf); inf where got is not finite."""
+    out = []
+    for g, x in zip(flat(np.asarray(got, dtype=np.float64).tolist()), flat(exact)):
+        out.append(X.MP.inf if not math.isfinite(g) else abs(X.to_mp(X.to_fraction(g)) - as_mp(x)))
+    return out

@@ -20,6 +20,7 @@ from cgconform.spec.exact import MP, to_fraction, to_mp, unit_roundoff, vcross, 
 from .accuracy import (accuracy_law, bound_of, call_in_domain, component_bounds, flat, flushes, in_domain, nan_law,
                        rejects_law, skip_if_flushed)
 from .law import OutOfDomain, Violation, dtype_of, law
+from .accuracy import abs_errors as _err, as_mp as _mp, check_errors as _check, exact_of as _fr, spec_bounds as _bound
 from .strategies import _exp_range, case, cast, floats, pairs, parameters, scalars, unit_vectors, vectors
 
 V = vectors
@@ -28,25 +29,8 @@ U = unit_vectors
 
 # --- helpers --------------------------------------------------------------------------------
 
-def _fr(a):
-    return EX.fractions_of(np.asarray(a))
-
-
-def _mp(x):
-    return to_mp(to_fraction(x)) if not hasattr(x, "_mpf_") else x
-
-
 def _mpnorm(xs):
     return MP.sqrt(sum((_mp(x) ** 2 for x in xs), MP.mpf(0)))
-
-
-def _bound(fid, target, dtype, **ex):
-    """The spec's bound per output component at exact inputs ``ex``; OutOfDomain where the
-    formula's float domain does not reach (an overflowing result or scale)."""
-    f = get(fid)
-    if not in_domain(f, ex, dtype):
-        raise OutOfDomain(f"{fid} out of its domain")
-    return component_bounds(f, ex, dtype, flushes(target))
 
 
 def _finite(*arrays):
@@ -72,26 +56,6 @@ def _rounding_of_step(B, t, d, dtype):
     tf, df, Qf = to_fraction(t), _fr(d), _fr(Q)
     e = [u * _mp(abs(tf * x)) + eta + u * (1 + u) * _mp(abs(q)) for x, q in zip(df, Qf)]
     return Q, e
-
-
-def _check(err, bound, what):
-    """err, bound: lists of mpf. Returns the worst ratio, raises Violation above 1."""
-    worst, at = 0.0, 0
-    for i, (e, b) in enumerate(zip(err, bound)):
-        r = math.inf if not MP.isfinite(e) else (float(e / b) if b > 0 else (0.0 if e == 0 else math.inf))
-        if r > worst:
-            worst, at = r, i
-    if worst > 1:
-        raise Violation(f"{what}: component {at} off by {float(err[at]):.3g}, bound {float(bound[at]):.3g}", worst)
-    return worst
-
-
-def _err(got, exact):
-    """|got - exact| per component, exactly (mpf); inf where got is not finite."""
-    out = []
-    for g, x in zip(flat(np.asarray(got, dtype=np.float64).tolist()), flat(exact)):
-        out.append(MP.inf if not math.isfinite(g) else abs(to_mp(to_fraction(g)) - _mp(x)))
-    return out
 
 
 def _scalar(x, dtype):

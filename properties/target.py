@@ -138,7 +138,7 @@ class ImplTarget(Target):
             return lambda **kw: typed_probe(fn, self.backend, **kw)
 
         def call(**inputs):
-            args = {k: to_backend(self.backend, v) for k, v in inputs.items()}
+            args = {k: v if isinstance(v, str) else to_backend(self.backend, v) for k, v in inputs.items()}
             return from_backend(fn(**args))
 
         return call

@@ -5,6 +5,8 @@ AFFINE_TYPES = "points [x, y, z] and vectors (x, y, z) are distinct types; point
 RADIANS = "angles in radians"
 UNIT_NORMAL = "n is a unit vector: |(|n| - 1)| <= UNIT_TOL * u, never normalised silently"
 ANGLE_RANGE = "the angle between two vectors lies in [0, pi]"
+ACTIVE_RIGHT_HAND = ("active rotations (the point moves, the frame stays), right-hand rule: a positive "
+                     "angle about x turns y towards z, about y turns z towards x, about z turns x towards y")
 
 # How far from 1 a 'unit' vector's norm may be: normalising in floating point leaves
 # |(|n| - 1)| below about (3/2 + 3/2) u for 3 components; 8 u leaves room for a few more
@@ -17,4 +19,5 @@ ALL = {
     "radians": RADIANS,
     "unit_normal": UNIT_NORMAL,
     "angle_range": ANGLE_RANGE,
+    "active_right_hand": ACTIVE_RIGHT_HAND,
 }

@@ -19,8 +19,9 @@ class Arg:
 
     name: str
     shape: tuple  # () scalar, (3,) vector, ("n", 3) a list of points, ...
-    kind: str  # point | vector | unit_vector | scalar | weights | parameter | op | ...
+    kind: str  # point | vector | unit_vector | scalar | weights | parameter | choice | matrix | ...
     domain: str = "any finite value"
+    choices: tuple = ()  # kind "choice": the strings the argument may be
 
 
 @dataclass(frozen=True)
@@ -132,9 +133,11 @@ CHAPTERS = {
     1: "Points and vectors: the affine space",
     2: "The Euclidean space: dot, norm, angle, cross",
     3: "Lines and planes",
+    4: "Transformations: homogeneous coordinates and 4x4 matrices",
+    5: "Projections and the display pipeline",
 }
 
 
 def _load() -> None:
     # The chapter modules register their formulas on import.
-    from . import affine, euclid, planes  # noqa: F401
+    from . import affine, euclid, planes, projections, transforms  # noqa: F401

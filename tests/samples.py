@@ -13,6 +13,55 @@ def _core(shape):
     return tuple(N_POINTS if s == "n" else s for s in shape)
 
 
+def _rotation(rng, batch, n):
+    """Rotations (det +1) of size 3, or 4x4 with the rotation in the upper-left block."""
+    q, r = np.linalg.qr(rng.normal(size=batch + (3, 3)))
+    q = q * np.sign(np.diagonal(r, axis1=-2, axis2=-1))[..., None, :]
+    q[..., :, 0] *= np.sign(np.linalg.det(q))[..., None]
+    return q if n == 3 else _embed(q, np.zeros(batch + (3,)))
+
+
+def _embed(A, t):
+    """[[A, t], [0, 0, 0, 1]]."""
+    M = np.zeros(A.shape[:-2] + (4, 4))
+    M[..., :3, :3] = A
+    M[..., :3, 3] = t
+    M[..., 3, 3] = 1.0
+    return M
+
+
+MATRIX_KINDS = {
+    # a general well-conditioned matrix: the identity plus a perturbation of size 0.3
+    "matrix": lambda rng, batch, n: np.eye(n) + rng.uniform(-0.3, 0.3, batch + (n, n)),
+    "rotation": _rotation,
+    "rigid": lambda rng, batch, n: _embed(_rotation(rng, batch, 3), rng.uniform(-2, 2, batch + (3,))),
+    "affine_matrix": lambda rng, batch, n: _embed(np.eye(3) + rng.uniform(-0.3, 0.3, batch + (3, 3)),
+                                                  rng.uniform(-2, 2, batch + (3,))),
+    "translation_matrix": lambda rng, batch, n: _embed(np.broadcast_to(np.eye(3), batch + (3, 3)),
+                                                       rng.uniform(-2, 2, batch + (3,))),
+    "scale_matrix": lambda rng, batch, n: _embed(
+        np.eye(3) * (rng.uniform(0.5, 2, batch + (1, 3)) * rng.choice([-1.0, 1.0], batch + (1, 3))),
+        np.zeros(batch + (3,))),
+}
+
+
+# Inputs of chapter 5 (projections and the display pipeline): kind -> (rng, shape) -> array
+PROJECTION_KINDS = {  # arrays also for shape () (the oracles get exact Fractions of them)
+    "left": lambda rng, shape: np.asarray(rng.uniform(-2.0, -0.5, shape)),
+    "bottom": lambda rng, shape: np.asarray(rng.uniform(-2.0, -0.5, shape)),
+    "right": lambda rng, shape: np.asarray(rng.uniform(0.5, 2.0, shape)),
+    "top": lambda rng, shape: np.asarray(rng.uniform(0.5, 2.0, shape)),
+    "near": lambda rng, shape: np.asarray(rng.uniform(0.5, 1.0, shape)),
+    "far": lambda rng, shape: np.asarray(rng.uniform(3.0, 5.0, shape)),
+    "fov": lambda rng, shape: np.asarray(rng.uniform(0.5, 2.5, shape)),  # radians, inside (0, pi)
+    "aspect": lambda rng, shape: np.asarray(rng.uniform(0.5, 2.0, shape)),
+    "size": lambda rng, shape: np.asarray(rng.integers(100, 2000, shape), dtype=np.float64),  # pixel counts
+    "origin": lambda rng, shape: np.asarray(rng.integers(-100, 100, shape) + rng.uniform(0, 1, shape)),  # viewport x, y
+    # the distance d of the plane of projection z = d: either sign, away from 0
+    "distance": lambda rng, shape: np.asarray(rng.uniform(0.5, 2.0, shape) * rng.choice([-1.0, 1.0], shape)),
+}
+
+
 def sample(formula: Formula, rng: np.random.Generator, batch=()) -> dict:
     case = {}
     for a in formula.inputs:
@@ -28,6 +77,17 @@ def sample(formula: Formula, rng: np.random.Generator, batch=()) -> dict:
         elif a.kind == "weights":
             v = rng.uniform(0.1, 0.6, shape)
             v[..., -1] = 1.0 - v[..., :-1].sum(axis=-1)
+        elif a.kind == "choice":
+            case[a.name] = str(rng.choice(a.choices))
+            continue
+        elif a.kind in PROJECTION_KINDS:
+            v = PROJECTION_KINDS[a.kind](rng, shape)
+        elif a.kind in MATRIX_KINDS:
+            v = MATRIX_KINDS[a.kind](rng, batch, shape[-1])
+        elif a.kind == "homogeneous":  # a point [X, Y, Z, W], W away from 0
+            v = rng.uniform(0.5, 2.0, shape) * rng.choice([-1.0, 1.0], shape)
+        elif a.kind == "angle":  # inside (0, pi), away from 0, pi/2 and pi
+            v = rng.uniform(0.2, 1.4, shape) + rng.choice([0.0, 1.5], shape)
         elif a.kind == "polygon":
             # a convex polygon: points on an ellipse at increasing angles
             ang = np.sort(rng.uniform(0, 2 * np.pi, shape[:-1]), axis=-1)

@@ -5,7 +5,7 @@ import pytest
 
 from cgconform.impl import IMPLS
 from cgconform.properties import BACKENDS, ImplTarget
-from cgconform.properties.accuracy import measure
+from cgconform.properties.accuracy import flat, measure
 from cgconform.properties.target import backend_module, to_backend, from_backend
 from cgconform.spec import all_formulas
 from cgconform.spec import exact as X
@@ -14,6 +14,9 @@ from .samples import sample
 
 ARRAY_IDS = [f for f in all_formulas() if not (f.output.kind == "kind")]
 DIFF_IDS = [f for f in ARRAY_IDS if f.differentiable]
+# IDs with array inputs: an answer built from choices alone (transform.symmetry) has no batch to
+# keep and no dtype to preserve (it is float64 unless given ``like``)
+BATCHED_IDS = [f for f in ARRAY_IDS if any(a.kind != "choice" for a in f.inputs)]
 
 
 def _backend(name):
@@ -24,7 +27,7 @@ def _backend(name):
 
 
 @pytest.mark.parametrize("backend", BACKENDS)
-@pytest.mark.parametrize("formula", ARRAY_IDS, ids=lambda f: f.id)
+@pytest.mark.parametrize("formula", BATCHED_IDS, ids=lambda f: f.id)
 def test_batched_equals_one_by_one(formula, backend):
     """A (2, 3)-batch gives, element by element, what each case alone gives (bit for bit)."""
     _backend(backend)
@@ -35,17 +38,17 @@ def test_batched_equals_one_by_one(formula, backend):
     assert out.shape[:2] == (2, 3)
     for i in range(2):
         for j in range(3):
-            one = np.asarray(t.call(formula.id, **{k: v[i, j] for k, v in batch.items()}))
+            one = np.asarray(t.call(formula.id, **{k: v if isinstance(v, str) else v[i, j] for k, v in batch.items()}))
             np.testing.assert_array_equal(out[i, j], one)
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
 @pytest.mark.parametrize("backend", BACKENDS)
-@pytest.mark.parametrize("formula", ARRAY_IDS, ids=lambda f: f.id)
+@pytest.mark.parametrize("formula", BATCHED_IDS, ids=lambda f: f.id)
 def test_dtype_preserved(formula, backend, dtype):
     _backend(backend)
     rng = np.random.default_rng(1)
-    case = {k: v.astype(dtype) for k, v in sample(formula, rng).items()}
+    case = {k: v if isinstance(v, str) else v.astype(dtype) for k, v in sample(formula, rng).items()}
     out = ImplTarget(backend).call(formula.id, **case)
     if formula.output.kind != "bool":
         assert out.dtype == dtype
@@ -60,11 +63,13 @@ def _exact_gradient(formula, case, weights):
     h = Fraction(1, 10 ** 25)
     grads = {}
     for name, v in case.items():
+        if isinstance(v, str):
+            continue
         g = np.zeros(v.shape)
         for idx in np.ndindex(v.shape):
             vals = []
             for sgn in (1, -1):
-                ex = {k: X.fractions_of(val) for k, val in case.items()}
+                ex = {k: val if isinstance(val, str) else X.fractions_of(val) for k, val in case.items()}
                 cell = ex[name]
                 for i in idx[:-1]:
                     cell = cell[i]
@@ -73,8 +78,7 @@ def _exact_gradient(formula, case, weights):
                 else:
                     cell[idx[-1]] = cell[idx[-1]] + sgn * h
                 out = formula.oracle(**ex)
-                flat = out if isinstance(out, list) else [out]
-                vals.append(sum(X.to_mp(w) * X.to_mp(o) for w, o in zip(weights, flat)))
+                vals.append(sum(X.to_mp(w) * X.to_mp(o) for w, o in zip(weights, flat(out))))
             g[idx] = float((vals[0] - vals[1]) / (2 * h))
         grads[name] = g
     return grads
@@ -94,19 +98,20 @@ def test_gradient_matches_oracle(formula, backend):
     out_shape = np.asarray(fn(**case)).shape
     w = rng.uniform(0.5, 1.5, out_shape)
     exact = _exact_gradient(formula, case, w.reshape(-1).tolist())
-    names = list(case)
+    names = [n for n in case if not isinstance(case[n], str)]
+    fixed = {n: v for n, v in case.items() if isinstance(v, str)}  # choices: not differentiated
     if backend == "jax":
         import jax
 
         def f(*args):
-            return (mod.asarray(w) * fn(**dict(zip(names, args)))).sum()
+            return (mod.asarray(w) * fn(**dict(zip(names, args)), **fixed)).sum()
 
         got = jax.grad(f, argnums=tuple(range(len(names))))(*[mod.asarray(case[n]) for n in names])
         got = {n: np.asarray(g) for n, g in zip(names, got)}
     else:
         torch = mod
         args = {n: torch.tensor(case[n], requires_grad=True) for n in names}
-        (torch.tensor(w) * fn(**args)).sum().backward()
+        (torch.tensor(w) * fn(**args, **fixed)).sum().backward()
         got = {n: args[n].grad.numpy() for n in names}
     u = 2.0 ** -53
     for n in names:
@@ -124,8 +129,9 @@ def test_jit_is_accurate(formula):
     rng = np.random.default_rng(5)
     case = sample(formula, rng)
     fn = IMPLS[formula.id]
-    names = list(case)
-    jitted = jax.jit(lambda *a: fn(**dict(zip(names, a))))
+    names = [n for n in case if not isinstance(case[n], str)]
+    fixed = {n: v for n, v in case.items() if isinstance(v, str)}  # static arguments
+    jitted = jax.jit(lambda *a: fn(**dict(zip(names, a)), **fixed))
     got = np.asarray(jitted(*[jnp.asarray(case[n]) for n in names]))
     assert (measure(formula, case, got) or 0) <= 1  # measure raises Violation past the bound
 

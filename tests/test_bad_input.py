@@ -91,11 +91,15 @@ def test_point_plus_point_is_an_error_that_says_what_to_use():
             bad()
 
 
-@pytest.mark.parametrize("formula", [f for f in ARRAY_IDS if len(f.inputs) > 1], ids=lambda f: f.id)
+def _array_inputs(f):
+    return [a for a in f.inputs if a.kind != "choice"]
+
+
+@pytest.mark.parametrize("formula", [f for f in ARRAY_IDS if len(_array_inputs(f)) > 1], ids=lambda f: f.id)
 def test_batch_shapes_that_do_not_broadcast_name_the_argument(formula):
     rng = np.random.default_rng(0)
     case = {k: v for k, v in sample(formula, rng, (2,)).items()}
-    last = formula.inputs[-1].name
+    last = _array_inputs(formula)[-1].name
     case[last] = np.stack([sample(formula, rng, (3,))[last]] * 1)[0]  # batch 3 against batch 2
     with pytest.raises(DomainError) as e:
         IMPLS[formula.id](**case)

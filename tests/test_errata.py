@@ -55,6 +55,7 @@ def test_seed_ac_difference():
 
 
 def test_every_erratum_without_a_literal_has_its_own_test():
-    own = {"seed-cross-example", "seed-cross-basis", "seed-ac-difference"}
+    own = {"seed-cross-example", "seed-cross-basis", "seed-ac-difference", "seed-vanishing-point-lines",
+           "seed-translation-linear"}  # tests/test_transforms.py
     for f, e in ERRATA:
         assert e.literal or e.key in own, f"{e.key}: no planted literal and no test here"

@@ -10,7 +10,7 @@ import importlib
 from dataclasses import dataclass
 from typing import Callable
 
-CHAPTERS = ("affine", "euclid", "planes")
+CHAPTERS = ("affine", "euclid", "planes", "transforms", "projections")
 
 
 @dataclass(frozen=True)
