@@ -32,9 +32,9 @@ def test_every_impl_is_in_the_spec():
     assert set(IMPLS) <= ids, set(IMPLS) - ids
 
 
-def test_chapters_1_to_3_are_covered():
+def test_chapters_1_to_5_are_covered():
     chapters = {f.chapter for f in all_formulas()}
-    assert {1, 2, 3} <= chapters
+    assert {1, 2, 3, 4, 5} <= chapters
 
 
 def test_coverage_command_json():
