@@ -11,3 +11,4 @@ from .euclid import *  # noqa: F401,F403
 from .planes import *  # noqa: F401,F403
 from .transforms import *  # noqa: F401,F403
 from .projections import *  # noqa: F401,F403
+from .quaternions import *  # noqa: F401,F403

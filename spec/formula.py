@@ -135,9 +135,10 @@ CHAPTERS = {
     3: "Lines and planes",
     4: "Transformations: homogeneous coordinates and 4x4 matrices",
     5: "Projections and the display pipeline",
+    8: "Quaternions: Hamilton's algebra, rotations, conversion to and from matrices",
 }
 
 
 def _load() -> None:
     # The chapter modules register their formulas on import.
-    from . import affine, euclid, planes, projections, transforms  # noqa: F401
+    from . import affine, euclid, planes, projections, quaternions, transforms  # noqa: F401

@@ -62,6 +62,11 @@ PROJECTION_KINDS = {  # arrays also for shape () (the oracles get exact Fraction
 }
 
 
+# Inputs of chapter 8 (quaternions): kind -> (rng, shape) -> array
+QUATERNION_KINDS = {
+}
+
+
 def sample(formula: Formula, rng: np.random.Generator, batch=()) -> dict:
     case = {}
     for a in formula.inputs:
@@ -80,6 +85,8 @@ def sample(formula: Formula, rng: np.random.Generator, batch=()) -> dict:
         elif a.kind == "choice":
             case[a.name] = str(rng.choice(a.choices))
             continue
+        elif a.kind in QUATERNION_KINDS:
+            v = QUATERNION_KINDS[a.kind](rng, shape)
         elif a.kind in PROJECTION_KINDS:
             v = PROJECTION_KINDS[a.kind](rng, shape)
         elif a.kind in MATRIX_KINDS:

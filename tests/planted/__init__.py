@@ -10,7 +10,7 @@ import importlib
 from dataclasses import dataclass
 from typing import Callable
 
-CHAPTERS = ("affine", "euclid", "planes", "transforms", "projections")
+CHAPTERS = ("affine", "euclid", "planes", "transforms", "projections", "quaternions")
 
 
 @dataclass(frozen=True)

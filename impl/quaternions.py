@@ -1,0 +1,2 @@
+"""Chapter 8: quaternions (being written)."""
+__all__: list = []

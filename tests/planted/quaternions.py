@@ -1,0 +1,2 @@
+"""Planted bugs of chapter 8 (being written)."""
+PLANTED: list = []
