@@ -57,9 +57,34 @@ def _batch_checked(formula_id: str, fn: Callable) -> Callable:
             except ValueError:
                 raise DomainError(arg.name, f"batch shape {b} does not broadcast with {batch} of {first}") from None
             first = first or arg.name
-        return fn(*args, **kwargs)
+        result = fn(*args, **kwargs)
+        return _finite_inputs(formula_id, bound, result)
 
     return checked
+
+
+def _finite_inputs(formula_id: str, bound: dict, result):
+    """Where the spec's record has conventions.FINITE_RULE for an argument: +-inf in it is a
+    DomainError naming it (NaN under tracing). Checked after the call, so that the function's own
+    rules (shapes first) are the ones named when both are broken."""
+    from cgconform.spec import get
+    from cgconform.spec.conventions import FINITE_RULE
+
+    formula = get(formula_id)
+    names = [name for name, rule in formula.bad_input if rule == FINITE_RULE]
+    if not names or not _is_array(result):
+        return result
+    xp = namespace(result)
+    for arg in formula.inputs:
+        if arg.name not in names or arg.name not in bound:
+            continue
+        x = bound[arg.name]
+        x = x if _is_array(x) else xp.asarray(np.asarray(x, dtype=np.float64).tolist())
+        inf = xp.isinf(x)
+        if len(arg.shape):
+            inf = xp.any(inf, axis=tuple(range(-len(arg.shape), 0)))
+        result = reject(xp, inf, result, arg.name, FINITE_RULE)
+    return result
 
 
 def namespace(*arrays):

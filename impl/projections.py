@@ -255,7 +255,8 @@ def perspective(fovy, aspect, near, far):
     _scalars(("fovy", fovy), ("aspect", aspect), ("near", near), ("far", far))
     t = xp.tan(0.5 * fovy)
     one = xp.ones_like(t)
-    cot = one / xp.where(t == 0, one, t)
+    # tan(fovy / 2) underflows to 0 only for a subnormal fovy, whose exact cot overflows: inf
+    cot = xp.where(t == 0, xp.asarray(float("inf"), dtype=t.dtype), one / xp.where(t == 0, one, t))
     o = xp.zeros_like(near)
     fn = far - near
     q = far / xp.where(fn == 0, xp.ones_like(fn), fn)

@@ -21,17 +21,15 @@ __all__ = ["to_cartesian", "from_cartesian", "apply", "compose", "translation", 
 
 # --- building blocks -------------------------------------------------------------------------------
 
-FINITE_RULE = S.FINITE_RULE
-
-
 def _finite_in(xp, result, **named):
     """+-inf in any named input, given as (array, number of core dimensions): a DomainError
-    naming it (NaN under tracing)."""
+    naming it (NaN under tracing). core.implements does this after every call for the arguments
+    the spec gives FINITE_RULE; call it directly to check before a function's other rules."""
     for name, (x, core) in named.items():
         inf = xp.isinf(x)
         if core:
             inf = xp.any(inf, axis=tuple(range(-core, 0)))
-        result = reject(xp, inf, result, name, FINITE_RULE)
+        result = reject(xp, inf, result, name, S.FINITE_RULE)
     return result
 
 
@@ -111,7 +109,7 @@ def to_cartesian(P):
     Xh = xp.where(big, 0.5 * X, X)
     q = times_pow2(xp, Xh / f, xp.where(big, 1 - e, -e))
     q = xp.where(xp.isfinite(W), q, X / W)  # W = inf or NaN: as the plain division has it
-    return _finite_in(xp, reject(xp, W[..., 0] == 0, q, "P", S.W_POINT_RULE), P=(P, 1))
+    return reject(xp, W[..., 0] == 0, q, "P", S.W_POINT_RULE)
 
 
 @implements("homog.from_cartesian")
@@ -121,8 +119,7 @@ def from_cartesian(p, w):
     need_shape("p", p, (3,))
     ww = xp.broadcast_to(w[..., None], tuple(np.broadcast_shapes(tuple(p.shape[:-1]), tuple(w.shape))) + (1,))
     out = xp.concat([p * ww, ww], axis=-1)
-    return _finite_in(xp, reject(xp, w == 0, out, "w", "must not be 0: W = 0 is a vector, not a point"),
-                      p=(p, 1), w=(w, 0))
+    return reject(xp, w == 0, out, "w", "must not be 0: W = 0 is a vector, not a point")
 
 
 # --- applying and composing ----------------------------------------------------------------------
@@ -133,7 +130,7 @@ def apply(M, P):
     xp, (M, P) = asarrays(M=M, P=P)
     need_shape("M", M, (4, 4))
     need_shape("P", P, (4,))
-    return _finite_in(xp, _matvec(xp, M, P), M=(M, 2), P=(P, 1))
+    return _matvec(xp, M, P)
 
 
 @implements("transform.compose")
@@ -142,7 +139,7 @@ def compose(A, B):
     xp, (A, B) = asarrays(A=A, B=B)
     need_shape("A", A, (4, 4))
     need_shape("B", B, (4, 4))
-    return _finite_in(xp, _matmul(xp, A, B), A=(A, 2), B=(B, 2))
+    return _matmul(xp, A, B)
 
 
 # --- the elementary transforms ---------------------------------------------------------------------
@@ -152,7 +149,7 @@ def translation(t):
     """T(t) = [[I, t], [0, 1]]."""
     xp, (t,) = asarrays(t=t)
     need_shape("t", t, (3,))
-    return _finite_in(xp, _embed(xp, _eye3(xp, t, t.shape[:-1]), t), t=(t, 1))
+    return _embed(xp, _eye3(xp, t, t.shape[:-1]), t)
 
 
 def _diag4(xp, d):
@@ -167,7 +164,7 @@ def scale(s):
     """S(s) = diag(s_x, s_y, s_z, 1)."""
     xp, (s,) = asarrays(s=s)
     need_shape("s", s, (3,))
-    return _finite_in(xp, _diag4(xp, s), s=(s, 1))
+    return _diag4(xp, s)
 
 
 @implements("transform.symmetry")
@@ -195,7 +192,7 @@ def shear(plane, sh):
     o = xp.ones_like(z)
     rows = [[o if i == j else z for j in range(4)] for i in range(4)]
     rows[a][k], rows[b][k] = sh[..., 0], sh[..., 1]
-    return _finite_in(xp, _assemble(xp, rows), sh=(sh, 1))
+    return _assemble(xp, rows)
 
 
 @implements("transform.shear_cot")
@@ -206,7 +203,7 @@ def shear_cot(theta):
     o = xp.ones_like(z)
     cot = xp.cos(theta) / xp.sin(theta)
     H = _assemble(xp, [[o, cot, z, z], [z, o, z, z], [z, z, o, z], [z, z, z, o]])
-    return _finite_in(xp, reject(xp, theta == 0, H, "theta", S.SHEAR_COT_RULE), theta=(theta, 0))
+    return reject(xp, theta == 0, H, "theta", S.SHEAR_COT_RULE)
 
 
 def _rotation_rows(xp, axis, angle, size):
@@ -222,7 +219,7 @@ def _rotation_rows(xp, axis, angle, size):
 def _rotation(axis, size):
     def rot(angle):
         xp, (angle,) = asarrays(angle=angle)
-        return _finite_in(xp, _rotation_rows(xp, axis, angle, size), angle=(angle, 0))
+        return _rotation_rows(xp, axis, angle, size)
 
     rot.__name__ = f"rotate_{axis}" if size == 4 else f"rotation_{axis}"
     rot.__doc__ = (f"R_{axis}(angle), {size}x{size}: the active, right-handed rotation about the axis {axis}"
@@ -243,7 +240,7 @@ def rotation_2d(angle):
     """[[cos, -sin], [sin, cos]]: counter-clockwise by angle."""
     xp, (angle,) = asarrays(angle=angle)
     c, s = xp.cos(angle), xp.sin(angle)
-    return _finite_in(xp, _assemble(xp, [[c, -s], [s, c]]), angle=(angle, 0))
+    return _assemble(xp, [[c, -s], [s, c]])
 
 
 # --- rotation (or any affine transform) about a fixed point ---------------------------------------
@@ -258,7 +255,7 @@ def about_point(M, p):
     col = M[..., :3, 3] + (p - _matvec(xp, A, p))
     out = _embed(xp, A, col)
     out = _nan_where_nan(xp, M, reject(xp, _last_row_bad(xp, M), out, "M", S.AFFINE_RULE))
-    return _finite_in(xp, out, M=(M, 2), p=(p, 1))
+    return out
 
 
 # --- inverses ------------------------------------------------------------------------------------
@@ -307,7 +304,7 @@ def invert(M):
                    -Er[..., None, :] * xp.ones_like(Xeq, dtype=Er.dtype))
     X = reject(xp, bad & finite, X, "M", S.INVERT_RULE)
     X = xp.where(finite[..., None, None], X, xp.asarray(float("nan"), dtype=X.dtype))
-    return _finite_in(xp, X, M=(M, 2))
+    return X
 
 
 @implements("transform.translation_inverse")
@@ -317,7 +314,7 @@ def translation_inverse(M):
     need_shape("M", M, (4, 4))
     bad = _last_row_bad(xp, M) | xp.any(_differs(xp, M[..., :3, :3], xp.eye(3, dtype=M.dtype)), axis=(-2, -1))
     out = translation(-M[..., :3, 3])
-    return _finite_in(xp, _nan_where_nan(xp, M, reject(xp, bad, out, "M", S.TRANSLATION_RULE)), M=(M, 2))
+    return _nan_where_nan(xp, M, reject(xp, bad, out, "M", S.TRANSLATION_RULE))
 
 
 @implements("transform.scale_inverse")
@@ -331,7 +328,7 @@ def scale_inverse(M):
            | xp.any(_differs(xp, M[..., :3, 3], 0.0), axis=-1) | xp.any(d == 0, axis=-1))
     safe = xp.where(d == 0, xp.ones_like(d), d)
     out = _nan_where_nan(xp, M, reject(xp, bad, _diag4(xp, 1 / safe), "M", S.SCALE_RULE))
-    return _finite_in(xp, out, M=(M, 2))
+    return out
 
 
 @implements("transform.rotation_inverse")
@@ -341,7 +338,7 @@ def rotation_inverse(M):
     need_shape("M", M, (4, 4))
     bad = (_last_row_bad(xp, M) | xp.any(_differs(xp, M[..., :3, 3], 0.0), axis=-1)
            | _not_orthonormal(xp, M[..., :3, :3]))
-    return _finite_in(xp, reject(xp, bad, xp.matrix_transpose(M), "M", S.ROTATION_RULE), M=(M, 2))
+    return reject(xp, bad, xp.matrix_transpose(M), "M", S.ROTATION_RULE)
 
 
 @implements("transform.rigid_inverse")
@@ -352,7 +349,7 @@ def rigid_inverse(M):
     Rt = xp.matrix_transpose(M[..., :3, :3])
     out = _embed(xp, Rt, -_matvec(xp, Rt, M[..., :3, 3]))
     bad = _last_row_bad(xp, M) | _not_orthonormal(xp, M[..., :3, :3])
-    return _finite_in(xp, _nan_where_nan(xp, M, reject(xp, bad, out, "M", S.RIGID_RULE)), M=(M, 2))
+    return _nan_where_nan(xp, M, reject(xp, bad, out, "M", S.RIGID_RULE))
 
 
 # --- instancing and keyframing ---------------------------------------------------------------------
@@ -364,7 +361,7 @@ def instance(s, R, t):
     need_shape("s", s, (3,))
     need_shape("R", R, (3, 3))
     need_shape("t", t, (3,))
-    return _finite_in(xp, _embed(xp, R * s[..., None, :], t), s=(s, 1), R=(R, 2), t=(t, 1))
+    return _embed(xp, R * s[..., None, :], t)
 
 
 def _lerp(a, b, u):
@@ -379,7 +376,7 @@ def key_translation(t0, t1, u):
     need_shape("t1", t1, (3,))
     t = _lerp(t0, t1, u[..., None])
     T = _embed(xp, _eye3(xp, t, t.shape[:-1]), t)
-    return _finite_in(xp, reject(xp, (u < 0) | (u > 1), T, "u", S.KEY_RULE), t0=(t0, 1), t1=(t1, 1))
+    return reject(xp, (u < 0) | (u > 1), T, "u", S.KEY_RULE)
 
 
 @implements("keyframe.matrix_lerp")
@@ -389,5 +386,5 @@ def matrix_lerp(R0, R1, u):
     need_shape("R0", R0, (3, 3))
     need_shape("R1", R1, (3, 3))
     out = reject(xp, (u < 0) | (u > 1), _lerp(R0, R1, u[..., None, None]), "u", S.KEY_RULE)
-    return _finite_in(xp, out, R0=(R0, 2), R1=(R1, 2))
+    return out
 

@@ -69,6 +69,15 @@ def _call(target, fid, /, **case):
     return call_in_domain(target, get(fid), case)
 
 
+def _answer(target, fid, /, **case):
+    """The target's answer as exact numbers, for laws whose bounds say the exact answer is finite:
+    an inf or NaN there (a naive glFrustum's -2fn/(f - n) overflowing, say) is a violation."""
+    got = np.asarray(_call(target, fid, **case))
+    if not np.all(np.isfinite(np.asarray(got, dtype=np.float64))):
+        raise Violation(f"{fid} gave {got.tolist()}: not finite, though the exact answer is", math.inf)
+    return _fr(got)
+
+
 def _check(err, bound, what):
     worst, at = 0.0, 0
     for i, (e, b) in enumerate(zip(err, bound)):
@@ -634,7 +643,7 @@ def _ndc_check(target, fid, c, points, want, what):
     ex = _box_inputs(c)
     B = _bound4(fid, target, dt, **ex)
     M = _exact(fid, **ex)
-    Mh = _fr(_call(target, fid, **{k: c[k] for k in ex}))
+    Mh = _answer(target, fid, **{k: c[k] for k in ex})
     worst = 0.0
     for p, w in zip(points, want):
         ph = _h(p)
@@ -701,7 +710,7 @@ def _monotone_law(fid):
         ex = _box_inputs(c)
         B = _bound4(fid, target, dt, **ex)
         M = _exact(fid, **ex)
-        Mh = _fr(_call(target, fid, **{k: c[k] for k in ex}))
+        Mh = _answer(target, fid, **{k: c[k] for k in ex})
         z, zh, e = [], [], []
         for key in ("d1", "d2"):
             p = [0, 0, -_fr(c[key]), 1]
@@ -824,7 +833,15 @@ def _vp_bases(dtype):
 
 
 def _pixel_cases(dtype):
-    return st.one_of(_vp_cases(dtype), _boundary_cases(dtype))
+    """Generic viewports (whose float window coordinates often cannot name a pixel: the oracle
+    accepts either neighbour there), boundary cases, and screen-sized integer viewports, where the
+    pixel is decided in every dtype."""
+    small = st.integers(-4096, 4096).map(float)
+    screen = st.builds(lambda n, x, y, w, h: {"ndc": n, **{k: _scalar(v, dtype) for k, v in
+                                                           (("x", x), ("y", y), ("width", w), ("height", h))}},
+                       st.lists(floats(dtype, -1.0, 1.0), min_size=3, max_size=3).map(lambda v: cast(dtype, v)),
+                       small, small, st.integers(1, 4096).map(float), st.integers(1, 4096).map(float))
+    return st.one_of(_vp_cases(dtype), _boundary_cases(dtype), screen)
 
 
 for _fid, _cases in (("view.viewport", _vp_cases), ("view.pixel", _pixel_cases)):
@@ -865,9 +882,12 @@ def _pipeline_cases(dtype):
 
 @law("pipeline", ("view.viewport", "view.look_at", "view.perspective"), _pipeline_cases,
      "look_at -> perspective -> divide -> viewport: the target lands at the viewport's centre "
-     "(x + w/2, y + h/2). Eye and clip points formed exactly from the target's matrices, their errors "
-     "propagated from the spec bounds; the NDC point rounded in the law (exactly accounted for); then "
-     "|window - centre| <= the viewport's bound + (w/2)(the a-priori NDC bound + that rounding)")
+     "(x + w/2, y + h/2), and points beside it along the camera's side and up directions land right "
+     "of and above it (the image is neither mirrored nor upside down). Eye and clip points formed "
+     "exactly from the target's matrices, their errors propagated from the spec bounds; the NDC point "
+     "rounded in the law (exactly accounted for); then |window - centre| <= the viewport's bound + "
+     "(w/2)(the a-priori NDC bound + that rounding); the side and up points' NDC signs are checked "
+     "wherever the exact NDC is farther from 0 than its a-priori bound")
 def _pipeline(target, c):
     skip_if_flushed(target, c)
     dt = dtype_of(c)
@@ -875,8 +895,8 @@ def _pipeline(target, c):
     exp_ = {k: _fr(c[k]) for k in ("fovy", "aspect", "near", "far")}
     BV, BP = _bound4("view.look_at", target, dt, **exl), _bound4("view.perspective", target, dt, **exp_)
     Vx, Px = _exact("view.look_at", **exl), _exact("view.perspective", **exp_)
-    Vh = _fr(_call(target, "view.look_at", **{k: c[k] for k in exl}))
-    Ph = _fr(_call(target, "view.perspective", **{k: c[k] for k in exp_}))
+    Vh = _answer(target, "view.look_at", **{k: c[k] for k in exl})
+    Ph = _answer(target, "view.perspective", **{k: c[k] for k in exp_})
     p = _h(exl["target"])
     e = _mv(Vx, p)  # (0, 0, -L, 1), as mpf
     Ee = _mv_err(Vx, BV, p, [0] * 4)
@@ -897,5 +917,35 @@ def _pipeline(target, c):
     centre = [vp["x"] + vp["width"] / 2, vp["y"] + vp["height"] / 2]
     half = [vp["width"] / 2, vp["height"] / 2]
     bound = [B[i] + abs(_mp(half[i])) * (a_priori[i] + abs(_mp(nf[i] - ndc_exact[i]))) for i in range(2)]
-    return _check(_err(np.asarray(win)[:2].tolist(), centre), bound, f"window {np.asarray(win).tolist()} "
-                                                                       f"against the centre")
+    worst = _check(_err(np.asarray(win)[:2].tolist(), centre), bound, f"window {np.asarray(win).tolist()} "
+                                                                        f"against the centre")
+    # the camera's own axes: side s = f x up, up u = s x f (directions only: the points are rounded)
+    E, T, U = (np.asarray(c[k], dtype=np.float64) for k in ("eye", "target", "up"))
+    with np.errstate(all="ignore"):
+        f = (T - E) / np.linalg.norm(T - E)
+        side = np.cross(f, U)
+        side = side / np.linalg.norm(side)
+        upv = np.cross(side, f)
+        L = np.linalg.norm(T - E)
+    for axis, comp, name in ((side, 0, "right of"), (upv, 1, "above")):
+        with np.errstate(all="ignore"):
+            q = (T + L / 8 * axis).astype(dt)
+        if not np.all(np.isfinite(q)):
+            raise OutOfDomain("the side point overflows")
+        ph = _h(_fr(q))
+        e_, Ee_ = _mv(Vx, ph), _mv_err(Vx, BV, ph, [0] * 4)
+        clip_, Ec_ = _mv(Px, e_), _mv_err(Px, BP, _mv(Vx, ph), Ee_)
+        got_ = _mv(Ph, _mv(Vh, ph))
+        if got_[3] == 0:
+            raise Violation(f"W = 0 for the point {name} the target")
+        exact_ndc = _mp(clip_[comp]) / _mp(clip_[3])
+        try:
+            err = _quot_err(clip_[comp], Ec_[comp], clip_[3], Ec_[3])
+        except OutOfDomain:
+            continue
+        got_ndc = _mp(got_[comp]) / _mp(got_[3])
+        if abs(exact_ndc) > err and (got_ndc > 0) != (exact_ndc > 0):
+            raise Violation(f"a point {name} the target in the camera's frame has NDC {'xy'[comp]} = "
+                            f"{float(got_ndc):.3g}, the exact pipeline {float(exact_ndc):.3g}: the image is "
+                            f"{'mirrored' if comp == 0 else 'upside down'}", math.inf)
+    return worst

@@ -13,6 +13,9 @@ ACTIVE_RIGHT_HAND = ("active rotations (the point moves, the frame stays), right
 # operations upstream. It is a domain rule, not an accuracy tolerance.
 UNIT_TOL = 8
 
+# The rule of every float argument from chapter 4 on: infinities are bad input (NaN propagates)
+FINITE_RULE = "must be finite: +-inf is no coordinate, angle or factor (NaN propagates as NaN)"
+
 ALL = {
     "column_vectors": COLUMN_VECTORS,
     "affine_types": AFFINE_TYPES,

@@ -116,6 +116,17 @@ def register(formula: Formula) -> Formula:
     return formula
 
 
+def require_finite(chapter: int) -> None:
+    """Add conventions.FINITE_RULE to the bad input of every float argument of ``chapter``'s
+    formulas (impl.core.implements enforces it for every ID whose record has it)."""
+    from dataclasses import replace
+
+    for f in [f for f in _REGISTRY.values() if f.chapter == chapter]:
+        extra = tuple((a.name, _conv.FINITE_RULE) for a in f.inputs
+                      if a.kind != "choice" and (a.name, _conv.FINITE_RULE) not in f.bad_input)
+        _REGISTRY[f.id] = replace(f, bad_input=f.bad_input + extra)
+
+
 def get(formula_id: str) -> Formula:
     _load()
     try:

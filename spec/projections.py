@@ -18,7 +18,7 @@ from fractions import Fraction
 
 from . import conventions as C
 from .exact import MP, fmt, to_fraction, to_mp, unit_roundoff, vcross, vdot, vnorm, vsub
-from .formula import Arg, Erratum, Formula, Output, Tolerance, register
+from .formula import Arg, Erratum, Formula, Output, Tolerance, register, require_finite
 
 SEC_DERIV = "Derivation of the equations: perspective and parallel projection onto the plane z = d"
 SEC_PERSP_M = "Camera space -> Image space transformation (the perspective matrix)"
@@ -391,7 +391,7 @@ def _lrbt_rules():
 
 
 NEAR_RULE = "must be positive (the near plane lies in front of the eye, z = -near < 0)"
-FAR_RULE = "must be greater than near"
+FAR_RULE = "must be greater than near"  # stricter than glFrustum, which accepts 0 < far < near
 FRUSTUM_WHY = ("each entry is at most three correctly rounded operations on the inputs (2n/(r-l): a "
                "difference and a quotient, 2n exact; (r+l)/(r-l): sum, difference, quotient, the sum "
                "rounding at u(|r| + |l|); -(f+n)/(f-n) likewise; -2fn/(f-n) as (2n)(f/(f-n)): three): "
@@ -406,12 +406,12 @@ def _frustum_formula(fid, zo):
     depth = (r"-\frac{f}{f-n}, -\frac{fn}{f-n}" if zo else r"-\frac{f+n}{f-n}, -\frac{2fn}{f-n}")
     errata = () if zo else (Erratum(
         key="seed-projection-collapses-depth",
-        seed_says="Projection Transform: next step: projection transform from eye space to image space; "
-                  "Viewing frustum becomes a rectangular solid (cuboid); and the seed's matrix "
-                  "M = [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,1/d,0]] for it (image space 'sometimes called "
-                  "NDC')",
-        correct="the seed's M sends every point to z' = d after the division: the frustum collapses onto "
-                "the plane of projection, not onto a cuboid, and no depth is left to sort surfaces by. "
+        seed_says="Image space: result of the projection ... Sometimes called Normalized Device "
+                  "Coordinate Space (NDC); Camera space -> Image space transformation: M = [[1,0,0,0], "
+                  "[0,1,0,0],[0,0,1,0],[0,0,1/d,0]] (the later slide, 'Viewing frustum becomes a "
+                  "rectangular solid (cuboid)', is right, but gives no matrix)",
+        correct="image space (the plane of projection, 2D) is not NDC (a 3D cube): the seed's M sends "
+                "every point to z' = d after the division, so no depth is left to sort surfaces by. "
                 "The projection matrix that maps the frustum onto the NDC cube keeps a pseudo-depth: "
                 "glFrustum's third row [0, 0, -(f+n)/(f-n), -2fn/(f-n)] gives z_ndc from -1 (near) to "
                 "+1 (far), monotone in the distance",
@@ -635,7 +635,9 @@ register(Formula(
     ),),
     notes="NDC x = -1 maps to x, +1 to x + width (the viewport's edges); the NDC centre to the "
           "viewport's centre. Window y grows upward (OpenGL); image rows that grow downward "
-          "(Direct3D, most image libraries) are y' = H - y_w.",
+          "(Direct3D, most image libraries) are y' = H - y_w. Depth: NDC z in [-1, 1] (OpenGL) goes to "
+          "(z + 1) / 2 in [0, 1]; after the [0, 1] depth-range matrices (view.frustum_zo, ortho_zo) NDC z "
+          "is already the window depth, and this viewport would squeeze it into [0.5, 1]: take it as is.",
 ))
 
 
@@ -683,3 +685,7 @@ register(Formula(
           "value lies within that rounding bound (4 (u scale + tiny)) of a pixel boundary either "
           "neighbouring pixel is right (the oracle says None). Pixel centres are at (i + 1/2, j + 1/2).",
 ))
+
+
+# +-inf is bad input for every float argument of the chapter (enforced by impl.core.implements)
+require_finite(5)

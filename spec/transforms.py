@@ -9,12 +9,11 @@ oracle's M[i][j] is row i, column j. Homogeneous points have W != 0, vectors W =
 Every float input of this chapter must be finite: +-inf raises (FINITE_RULE), NaN propagates."""
 from __future__ import annotations
 
-from dataclasses import replace
 from fractions import Fraction
 
 from . import conventions as C
 from .exact import MP, to_fraction, to_mp, unit_roundoff
-from .formula import _REGISTRY, Arg, Erratum, Example, Formula, Output, Tolerance, register
+from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register, require_finite
 
 SEC_HOMOG = "Transformations of a single point: homogeneous coordinates"
 SEC_MATRIX = "Transformations: P'^T = M P^T"
@@ -33,7 +32,7 @@ SEC_KEYFRAME = "3D Transformations in Keyframing: Interpolating Translations is 
 SEC_LERP_ROT = "Interpolating Rotations: interpolate the entries of that matrix?"
 
 Z, ONE = Fraction(0), Fraction(1)
-FINITE_RULE = "must be finite: +-inf is no coordinate, angle or factor (NaN propagates as NaN)"
+FINITE_RULE = C.FINITE_RULE
 
 
 # --- exact matrix algebra (rows of Fractions or mpf) ----------------------------------------
@@ -991,7 +990,5 @@ register(Formula(
 ))
 
 
-# +-inf is bad input for every float argument of the chapter (impl.transforms._finite_in)
-for _f in [f for f in _REGISTRY.values() if f.chapter == 4]:
-    _REGISTRY[_f.id] = replace(_f, bad_input=_f.bad_input + tuple(
-        (a.name, FINITE_RULE) for a in _f.inputs if a.kind != "choice"))
+# +-inf is bad input for every float argument of the chapter (enforced by impl.core.implements)
+require_finite(4)

@@ -10,6 +10,7 @@ import cgconform.impl as I
 from cgconform.impl import IMPLS
 from cgconform.spec import DomainError, all_formulas
 from cgconform.spec import transforms as S
+from cgconform.spec.conventions import FINITE_RULE
 
 from .samples import sample
 
@@ -80,13 +81,13 @@ def test_bad_values_give_nan_under_jit(fn, kwargs, argument, words):
         assert np.all(np.isnan(out))
 
 
-CHAPTER4 = [f for f in all_formulas() if f.chapter == 4 and any(a.kind != "choice" for a in f.inputs)]
+FINITE_IDS = [f for f in all_formulas() if f.chapter in (4, 5) and any(a.kind != "choice" for a in f.inputs)]
 
 
-@pytest.mark.parametrize("formula", CHAPTER4, ids=lambda f: f.id)
+@pytest.mark.parametrize("formula", FINITE_IDS, ids=lambda f: f.id)
 def test_infinite_input_names_the_argument(formula):
-    """+-inf is bad input for every float argument of chapter 4 (spec.transforms.FINITE_RULE; where
-    the argument breaks another of its rules first, that one may be named)."""
+    """+-inf is bad input for every float argument of chapters 4 and 5 (conventions.FINITE_RULE;
+    where the argument breaks another of its rules first, that one may be named)."""
     for arg in [a for a in formula.inputs if a.kind != "choice"]:
         case = sample(formula, np.random.default_rng(0))
         v = np.array(case[arg.name], dtype=np.float64)
@@ -95,6 +96,7 @@ def test_infinite_input_names_the_argument(formula):
         with pytest.raises(DomainError) as e:
             IMPLS[formula.id](**case)
         rules = {rule for name, rule in formula.bad_input if name == arg.name}
+        assert FINITE_RULE in rules
         assert e.value.argument == arg.name and e.value.rule in rules, (arg.name, e.value)
 
 
