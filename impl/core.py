@@ -187,13 +187,29 @@ def frexp(xp, x):
 
 
 def times_pow2(xp, x, E):
-    """x 2^E for an integer array E, by two power-of-two factors that are each normal (so that
-    neither over- nor underflows on its own; the product rounds once, where it underflows).
+    """x 2^E for an integer array E (|E| up to three times the exponent range), by three factors
+    that are each normal powers of two (2^clip(E, emin, emax), then the same of the rest, and so
+    on), so the partial products move monotonically towards the result: none overflows where the
+    result does not. Exact unless the result underflows: scaling up never loses a bit (a subnormal
+    x included), and scaling down rounds only where the product is subnormal (eta / 2 a step).
     Multiplying rather than ldexp(x, E): torch 2.13's ldexp has a zero gradient for E < 0."""
     lib = _native(x)
-    h = E // 2
+    fi = xp.finfo(x.dtype)
+    emin = int(np.frexp(float(fi.smallest_normal))[1]) - 1  # -1022, -126
+    emax = int(np.frexp(float(fi.max))[1]) - 1  # 1023, 127 (log2 of the maximum rounds up to 1024)
     one = xp.ones_like(x)
-    return x * lib.ldexp(one, h) * lib.ldexp(one, E - h)
+    for _ in range(2):
+        step = xp.clip(E, emin, emax)
+        x = x * lib.ldexp(one, step)
+        E = E - step
+    return x * lib.ldexp(one, E)
+
+
+def exponent(xp, x):
+    """floor(log2 |x|) for finite nonzero x (0 elsewhere), exactly, from frexp."""
+    _, e = frexp(xp, x)
+    ok = (x != 0) & xp.isfinite(x)
+    return xp.where(ok, e - 1, xp.zeros_like(e))
 
 
 def _binade_steps(bits: int):

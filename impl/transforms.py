@@ -11,7 +11,7 @@ import numpy as np
 from cgconform.spec import transforms as S
 from cgconform.spec.errors import DomainError
 
-from .core import asarrays, frexp, implements, need_shape, reject, times_pow2, to_binade, unit_roundoff
+from .core import asarrays, exponent, frexp, implements, need_shape, reject, times_pow2, unit_roundoff
 
 __all__ = ["to_cartesian", "from_cartesian", "apply", "compose", "translation", "scale", "symmetry", "shear",
            "shear_cot", "rotate_x", "rotate_y", "rotate_z", "rotation_x", "rotation_y", "rotation_z",
@@ -98,16 +98,15 @@ def _not_orthonormal(xp, R):
 def to_cartesian(P):
     """[X, Y, Z, W] -> (X/W, Y/W, Z/W); W = 0 (a vector) is not a point.
 
-    Divided as (X / f) 2^-e with W = f 2^e, f in [0.5, 1): the divisor's reciprocal (which XLA
-    forms) can then neither underflow nor overflow, and X / f overflows only where X is within
-    a factor 2 of the largest float (then X / 2 is used, exactly)."""
+    Divided as (X 2^-e) / f with W = f 2^e, f in [0.5, 1): the divisor's reciprocal (which XLA
+    forms) can then neither underflow nor overflow."""
     xp, (P,) = asarrays(P=P)
     need_shape("P", P, (4,))
     X, W = P[..., :3], P[..., 3:4]
     f, e = frexp(xp, W)
-    big = xp.abs(X) > float(xp.finfo(P.dtype).max) / 2
-    Xh = xp.where(big, 0.5 * X, X)
-    q = times_pow2(xp, Xh / f, xp.where(big, 1 - e, -e))
+    # X 2^-e first: it overflows only where the quotient does (f < 1), and where it underflows
+    # the division by f in [0.5, 1) at most doubles that rounding (within the bound's 2 eta)
+    q = times_pow2(xp, X, -e) / f
     q = xp.where(xp.isfinite(W), q, X / W)  # W = inf or NaN: as the plain division has it
     return reject(xp, W[..., 0] == 0, q, "P", S.W_POINT_RULE)
 
@@ -264,18 +263,22 @@ def _inf_norm(xp, M):
     return xp.max(xp.sum(xp.abs(M), axis=-1), axis=-1)
 
 
-def _exponent_of_pow2(xp, p):
-    """E with p = 2^E, for a power of two p."""
-    _, e = frexp(xp, p)
-    return e - 1
-
-
 def _equilibrate(xp, M):
-    """(R M C, E_r, E_c) with R = diag(2^-E_r), C = diag(2^-E_c): rows, then columns, scaled to
-    largest entry in [1, 2) by powers of two (exact; spec.transforms.equilibrate)."""
-    M1, inv_r = to_binade(xp, M)
-    Meq_t, inv_c = to_binade(xp, xp.matrix_transpose(M1))
-    return xp.matrix_transpose(Meq_t), _exponent_of_pow2(xp, inv_r), _exponent_of_pow2(xp, inv_c)
+    """(R M C, E_r, E_c) with R = diag(2^-E_r), C = diag(2^-E_c): each row, then each column,
+    scaled to largest entry in [1, 2) (spec.transforms.equilibrate). The exponents are found
+    exactly from frexp (E_r = max_j e_ij, E_c = max_i (e_ij - E_r_i), e = floor(log2 |M|)), and
+    each entry is scaled once, by 2^-(E_r + E_c): a row's small entry is never rounded on the way
+    to its column's scale."""
+    e = exponent(xp, M)
+    nonzero = (M != 0) & xp.isfinite(M)
+    very_low = xp.full_like(e, -(2 ** 20))
+    e_or_low = xp.where(nonzero, e, very_low)
+    Er = xp.max(e_or_low, axis=-1)
+    Er = xp.where(Er == -(2 ** 20), xp.zeros_like(Er), Er)  # a zero row: left as it is (singular)
+    shifted = xp.where(nonzero, e - Er[..., :, None], very_low)
+    Ec = xp.max(shifted, axis=-2)
+    Ec = xp.where(Ec == -(2 ** 20), xp.zeros_like(Ec), Ec)
+    return times_pow2(xp, M, -(Er[..., :, None] + Ec[..., None, :])), Er, Ec
 
 
 @implements("transform.invert")
@@ -299,9 +302,8 @@ def invert(M):
         raise DomainError("M", S.INVERT_RULE) from None
     kappa = _inf_norm(xp, Meq) * _inf_norm(xp, Xeq)
     bad = ~(unit_roundoff(xp, M.dtype) * kappa <= float(S.INVERT_LIMIT))  # NaN or inf from finite M: singular
-    # X = C Xeq R: row i scaled by 2^-Ec_i, column j by 2^-Er_j (one at a time: each stays in range)
-    X = times_pow2(xp, times_pow2(xp, Xeq, -Ec[..., :, None] * xp.ones_like(Xeq, dtype=Ec.dtype)),
-                   -Er[..., None, :] * xp.ones_like(Xeq, dtype=Er.dtype))
+    # X = C Xeq R: entry (i, j) scaled by 2^-(Ec_i + Er_j), in one times_pow2
+    X = times_pow2(xp, Xeq, -(Ec[..., :, None] + Er[..., None, :]))
     X = reject(xp, bad & finite, X, "M", S.INVERT_RULE)
     X = xp.where(finite[..., None, None], X, xp.asarray(float("nan"), dtype=X.dtype))
     return X

@@ -700,11 +700,13 @@ def _fixed_point(target, c):
     bound = [sum((as_mp(B[i][j]) * abs(as_mp(P[j])) for j in range(4)), MP.mpf(0)) for i in range(4)]
     worst = _compare(got, want, bound, "M' [p, 1] vs [p + a, 1]")
     if [Mf[i][2] for i in range(4)] == [0, 0, 1, 0] and Mf[2] == [0, 0, 1, 0]:
-        # M turns about the axis z: the whole line p + t e_z (the seed's [10, 20, t]) stays
+        # M's linear part fixes e_z: the whole line p + t e_z goes to itself shifted by a (for a
+        # rotation about z, a = 0: the seed's line [10, 20, t] stays)
         for t in (Fraction(-7, 2), Fraction(29, 4)):
             Q = [pf[0], pf[1], pf[2] + t, Fraction(1)]
             bq = [sum((as_mp(B[i][j]) * abs(as_mp(Q[j])) for j in range(4)), MP.mpf(0)) for i in range(4)]
-            worst = max(worst, _compare(S.matvec(_m(Mp), Q), Q, bq, f"M' [p + {t} e_z, 1] vs itself"))
+            wq = [Q[i] + Mf[i][3] for i in range(3)] + [Fraction(1)]
+            worst = max(worst, _compare(S.matvec(_m(Mp), Q), wq, bq, f"M' [p + {t} e_z, 1] vs [p + {t} e_z + a, 1]"))
     return worst
 
 
