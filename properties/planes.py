@@ -270,7 +270,22 @@ def _zero_on_plane(target, c):
 
 # --- plane.contains -------------------------------------------------------------------------
 
-accuracy_law("plane.contains", _plane_cases)
+# Points exactly on the plane (X . n = 0 exactly) whose computed residual rounds away from 0:
+# a membership test by residual == 0 says "not on the plane" for them
+_ON_PLANE_ROUNDING = {
+    "float32": ([-0.06699913740158081, 0.07963156700134277, -0.14663070440292358],
+                [0.6496515870094299, -0.5030208826065063, -0.5700200200080872]),
+    "float64": ([-0.12150364321305762, 0.0720243520546563, -0.04947929115840133],
+                [0.5827059216662429, 0.6321852128246442, -0.5106815696115866]),
+}
+
+
+def _on_plane_rounding(dtype):
+    X, n = _ON_PLANE_ROUNDING[np.dtype(dtype).name]
+    return [{"X": cast(dtype, X), "A": np.zeros(3, dtype=dtype), "n": cast(dtype, n)}]
+
+
+accuracy_law("plane.contains", _plane_cases, fixed=_on_plane_rounding)
 nan_law("plane.contains", _plane_cases)
 rejects_law("plane.contains", lambda dtype: case(X=V(dtype), A=V(dtype), n=_non_unit(dtype)), "n",
             "must be a unit vector")

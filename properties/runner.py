@@ -13,6 +13,23 @@ from .accuracy import skip_if_flushed
 from .law import Law, OutOfDomain, Violation
 from .target import Target, TargetError
 
+def _no_local_constants() -> None:
+    """Hypothesis (6.1xx) mixes literal numbers it finds in the modules loaded so far into the
+    values it draws. Which modules are loaded depends on the test order and on the xdist worker,
+    and any edit anywhere changes the literals: draws that depend on that are not reproducible.
+    Switch it off (a private hook of the pinned Hypothesis; if it moves, nothing breaks, and the
+    suite is only as reproducible as before)."""
+    try:
+        from hypothesis.internal.conjecture import providers
+    except ImportError:  # pragma: no cover
+        return
+    if hasattr(providers, "_get_local_constants") and hasattr(providers, "Constants"):
+        empty = providers.Constants()
+        providers._get_local_constants = lambda: empty
+
+
+_no_local_constants()
+
 PROFILES = {
     # examples per (law, target, dtype); all derandomised by default, so CI cannot flake
     "quick": 15,

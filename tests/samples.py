@@ -63,7 +63,15 @@ PROJECTION_KINDS = {  # arrays also for shape () (the oracles get exact Fraction
 
 
 # Inputs of chapter 8 (quaternions): kind -> (rng, shape) -> array
+def _unit_quaternion(rng, shape):
+    q = rng.normal(size=shape)
+    return np.asarray(q / np.linalg.norm(q, axis=-1, keepdims=True))
+
+
 QUATERNION_KINDS = {
+    # a generic nonzero quaternion: components of size 0.5 to 2, either sign
+    "quaternion": lambda rng, shape: np.asarray(rng.uniform(0.5, 2.0, shape) * rng.choice([-1.0, 1.0], shape)),
+    "unit_quaternion": _unit_quaternion,
 }
 
 
