@@ -18,12 +18,11 @@ Every float input of this chapter must be finite: +-inf raises (FINITE_RULE), Na
 from __future__ import annotations
 
 import functools
-from dataclasses import replace
 from fractions import Fraction
 
 from . import conventions as C
 from .exact import MP, to_fraction, to_mp, unit_roundoff, vcross, vdot
-from .formula import _REGISTRY, Arg, Erratum, Example, Formula, Output, Tolerance, register
+from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register, require_finite
 from .planes import is_unit, unit_rule
 from .transforms import FINITE_RULE, ORTHO_TOL, matmul, orthonormal_to, transpose
 
@@ -528,7 +527,6 @@ register(Formula(
 ))
 
 
-# +-inf is bad input for every float argument of the chapter (impl.quaternions uses transforms._finite_in)
-for _f in [f for f in _REGISTRY.values() if f.chapter == 8]:
-    _REGISTRY[_f.id] = replace(_f, bad_input=_f.bad_input + tuple(
-        (a.name, FINITE_RULE) for a in _f.inputs if a.kind != "choice"))
+# +-inf is bad input for every float argument of the chapter (enforced by impl.core.implements;
+# impl.quaternions also checks it first, with transforms._finite_in)
+require_finite(8)
