@@ -291,3 +291,11 @@ def abs_errors(got, exact):
     for g, x in zip(flat(np.asarray(got, dtype=np.float64).tolist()), flat(exact)):
         out.append(X.MP.inf if not math.isfinite(g) else abs(X.to_mp(X.to_fraction(g)) - as_mp(x)))
     return out
+
+
+def finite_or_out_of_domain(*arrays):
+    """Arrays formed on the way (by a target or by the law) that over- or underflowed to inf or
+    NaN: the case lies outside what the law speaks about."""
+    for a in arrays:
+        if not np.all(np.isfinite(np.asarray(a, dtype=np.float64))):
+            raise OutOfDomain("overflow")

@@ -17,6 +17,7 @@ from cgconform.spec import get
 from cgconform.spec.errors import DomainError
 from cgconform.spec.exact import MP, to_fraction, to_mp, unit_roundoff, vcross, vdot, vnorm, vsub
 
+from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import (accuracy_law, bound_of, call_in_domain, component_bounds, flat, flushes, in_domain, nan_law,
                        rejects_law, skip_if_flushed)
 from .law import OutOfDomain, Violation, dtype_of, law
@@ -33,10 +34,6 @@ def _mpnorm(xs):
     return MP.sqrt(sum((_mp(x) ** 2 for x in xs), MP.mpf(0)))
 
 
-def _finite(*arrays):
-    for a in arrays:
-        if not np.all(np.isfinite(np.asarray(a, dtype=np.float64))):
-            raise OutOfDomain("overflow")
 
 
 def _eps(nf):

@@ -20,6 +20,7 @@ from cgconform.spec import get
 from cgconform.spec.exact import MP, to_fraction, to_mp, unit_roundoff, vcross, vdot, vnorm, vsub
 from cgconform.spec.projections import LOOK_AT_SURE, pi_below
 
+from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import (accuracy_law, call_in_domain, component_bounds, flat, flushes, in_domain, nan_law,
                        rejects_law, skip_if_flushed)
 from .law import OutOfDomain, Violation, dtype_of, law
@@ -59,10 +60,6 @@ def _fl(x):
     return float(_mp(x))
 
 
-def _finite(*arrays):
-    for a in arrays:
-        if not np.all(np.isfinite(np.asarray(a, dtype=np.float64))):
-            raise OutOfDomain("overflow")
 
 
 def _call(target, fid, /, **case):

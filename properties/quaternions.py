@@ -23,6 +23,7 @@ from cgconform.spec import transforms as T
 from cgconform.spec.exact import MP, to_fraction, to_mp
 from cgconform.spec.planes import is_unit
 
+from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
                        flat, flushes, in_domain, measure, nan_law, rejects_law, skip_if_flushed, spec_bounds)
 from .law import OutOfDomain, Violation, dtype_of, law
@@ -38,10 +39,6 @@ def _call(target, fid, **kw):
     return np.asarray(call_in_domain(target, get(fid), kw))
 
 
-def _finite(*arrays):
-    for a in arrays:
-        if not np.all(np.isfinite(np.asarray(a, dtype=np.float64))):
-            raise OutOfDomain("overflow")
 
 
 def _need(fid, dt, **ex):

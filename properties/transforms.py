@@ -21,6 +21,7 @@ from cgconform.spec import get
 from cgconform.spec import transforms as S
 from cgconform.spec.exact import MP, to_fraction, to_mp
 
+from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import (abs_errors, accuracy_law, as_mp, call_in_domain, check_errors, exact_of, examples_law, flat,
                        flushes, nan_law, rejects_law, skip_if_flushed, spec_bounds)
 from .law import OutOfDomain, Violation, dtype_of, law
@@ -88,10 +89,6 @@ def _compare(got, want, bound, what):
     return check_errors(err, _flat_mp(bound), what)
 
 
-def _finite(*arrays):
-    for a in arrays:
-        if not np.all(np.isfinite(np.asarray(a, dtype=np.float64))):
-            raise OutOfDomain("overflow")
 
 
 def _call(target, fid, **kw):

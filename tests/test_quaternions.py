@@ -1,19 +1,16 @@
 """Chapter 8 specifics: the seed's transposed quaternion matrix, the bad inputs of the quaternion
-functions (each a DomainError naming the argument and the rule; NaN under jit), infinite inputs,
-the special rotations, and from_matrix's branch choice at every 180-degree turn."""
+functions (each a DomainError naming the argument and the rule; NaN under jit; infinite inputs are
+in tests/test_transforms.py), the special rotations, and from_matrix's branch choice at every 180-degree turn."""
 from fractions import Fraction
 
 import numpy as np
 import pytest
 
 import cgconform.impl as I
-from cgconform.impl import IMPLS
-from cgconform.spec import DomainError, all_formulas
+from cgconform.spec import DomainError
 from cgconform.spec import quaternions as S
 from cgconform.spec import transforms as T
 from cgconform.spec.exact import MP
-
-from .samples import sample
 
 
 def test_seed_matrix_is_the_transpose():
@@ -30,19 +27,6 @@ def test_seed_matrix_is_the_transpose():
     assert abs(seed_01 - MP.sin(MP.mpf(1) / 3)) < MP.mpf(10) ** -50  # = +sin t: R_z(-t)
     v = S.qmul(S.qmul(q, [0, 1, 0, 0]), S._inverse(q))
     assert all(abs(a - b) < MP.mpf(10) ** -50 for a, b in zip(v[1:], [Rz[0][0], Rz[1][0], Rz[2][0]]))
-
-
-def test_every_quaternion_function_names_infinite_input():
-    for formula in [f for f in all_formulas() if f.chapter == 8]:
-        for arg in formula.inputs:
-            case = sample(formula, np.random.default_rng(0))
-            v = np.array(case[arg.name], dtype=np.float64)
-            v.reshape(-1)[0] = -np.inf
-            case[arg.name] = v
-            with pytest.raises(DomainError) as e:
-                IMPLS[formula.id](**case)
-            rules = {rule for name, rule in formula.bad_input if name == arg.name}
-            assert e.value.argument == arg.name and e.value.rule in rules, (formula.id, arg.name, e.value)
 
 
 REFLECTION = np.diag([1.0, 1.0, -1.0])

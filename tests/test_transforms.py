@@ -81,12 +81,12 @@ def test_bad_values_give_nan_under_jit(fn, kwargs, argument, words):
         assert np.all(np.isnan(out))
 
 
-FINITE_IDS = [f for f in all_formulas() if f.chapter in (4, 5) and any(a.kind != "choice" for a in f.inputs)]
+FINITE_IDS = [f for f in all_formulas() if f.chapter in (4, 5, 8) and any(a.kind != "choice" for a in f.inputs)]
 
 
 @pytest.mark.parametrize("formula", FINITE_IDS, ids=lambda f: f.id)
 def test_infinite_input_names_the_argument(formula):
-    """+-inf is bad input for every float argument of chapters 4 and 5 (conventions.FINITE_RULE;
+    """+-inf is bad input for every float argument of chapters 4, 5 and 8 (conventions.FINITE_RULE;
     where the argument breaks another of its rules first, that one may be named)."""
     for arg in [a for a in formula.inputs if a.kind != "choice"]:
         case = sample(formula, np.random.default_rng(0))
