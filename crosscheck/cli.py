@@ -238,12 +238,33 @@ def _target_by_name(name: str):
         raise KeyError(e.args[0]) from None
 
 
+def _show(reports, stale, known_file, what):
+    """The table of the checked targets, the failures accepted as known, the stale deviations."""
+    from cgconform.properties import LawResult
+
+    from .report import summary_table
+
+    checked = [r for r in reports if r.status == "checked"]
+
+    class _T:  # what the table needs of a target
+        def __init__(self, rep):
+            self.name, self.version, self.flushes_subnormals = rep.name, rep.version, False
+
+    if checked:
+        print(summary_table([LawResult.from_json(r) for rep in checked for r in rep.results], [_T(r) for r in checked]))
+    accepted = sum(r["status"] == "known" for rep in checked for r in rep.results)
+    if accepted:
+        print(f"\n{accepted} failing {what} accepted as known deviations ({known_file})")
+    for d in stale:
+        print(f"stale known deviation (nothing fails there now on {d['targetName']}): {d['law']}"
+              + (f" [{d['dtype']}]" if d.get("dtype") else ""))
+
+
 def cmd_check(args) -> int:
     """Every applicable law on each target, each target in its own process (check.py)."""
-    from cgconform.properties import DTYPES, LawResult, all_laws
+    from cgconform.properties import DTYPES, all_laws
 
     from .check import check_target, exit_code, junit_xml
-    from .report import summary_table
     from .targets import UnknownTarget, builtin_names, make_target
 
     for name in args.target:  # a name no target has is a usage error, before anything runs
@@ -256,8 +277,15 @@ def cmd_check(args) -> int:
             return EXIT_USAGE
         except Exception:  # noqa: BLE001 - not installed, or crashing while it loads: the worker reports it
             pass
+    from . import known as K
+
+    try:
+        known = K.load(args.known) if args.known else None
+    except K.KnownFileError as e:
+        _err(f"cgconform check: {e}")
+        return EXIT_USAGE
     laws = [l for l in all_laws() if not args.id or any(i in args.id for i in l.ids)]
-    reports = []
+    reports, stale = [], []
     for name in args.target:
         t0 = time.time()
 
@@ -269,21 +297,19 @@ def cmd_check(args) -> int:
         if not args.quiet and sys.stderr.isatty():
             print("\r" + " " * 110 + "\r", end="", file=sys.stderr)
         reports.append(rep)
+        st, note = K.apply(rep.results, known, (name, rep.name), vectors=False)
+        stale += [dict(d, targetName=rep.name) for d in st]
+        if note:
+            _err(f"{name}: {note}")
         if rep.status != "checked":
             _err(f"{name}: {rep.status}: {rep.reason}")
         elif not args.quiet:
             n_bad = sum(r["status"] in ("fail", "error") for r in rep.results)
             _err(f"{rep.name} {rep.version}: {len(rep.results)} law runs, {n_bad} failing, {time.time() - t0:.1f}s")
-    checked = [r for r in reports if r.status == "checked"]
-    results = [LawResult.from_json(r) for rep in checked for r in rep.results]
-
-    class _T:  # what the table needs of a target
-        def __init__(self, rep):
-            self.name, self.version, self.flushes_subnormals = rep.name, rep.version, False
-
-    if checked:
-        print(summary_table(results, [_T(r) for r in checked]))
+    _show(reports, stale, args.known, "law runs")
     data = {"profile": args.profile, "seed": args.seed, "targets": [r.to_json() for r in reports]}
+    if args.known:
+        data["staleDeviations"] = stale
     if args.json:
         Path(args.json).write_text(json.dumps(data, indent=1))
     if args.junit:
@@ -315,6 +341,178 @@ def cmd_replay(args) -> int:
         return EXIT_VIOLATION
     print(f"pass {law.name} on {target.name}" + (f": {r:.3g} x bound" if r is not None else ""))
     return EXIT_OK
+
+
+# --- vectors, record, diff -------------------------------------------------------------------------
+
+def default_vectors_dir() -> Path:
+    """vectors/ of the checkout cgconform runs from (the committed conformance vectors)."""
+    return Path(__file__).resolve().parents[1] / "vectors"
+
+
+def _docs(args):
+    from . import vectors as V
+
+    folder = Path(args.vectors) if args.vectors else default_vectors_dir()
+    docs = V.load(folder, args.id) if folder.is_dir() else []
+    if not docs:
+        _err(f"no conformance vectors{' for ' + ', '.join(args.id) if args.id else ''} in {folder}"
+             + ("" if folder.is_dir() else " (no such folder)") + "; `cgconform vectors export` writes them")
+    return folder, docs
+
+
+def _load_target(name):
+    """(target, report): the target, or None and a report that says why it was skipped."""
+    from .check import TargetReport
+    from .targets import make_target
+    from .worker import describe
+
+    try:
+        t = make_target(name)
+    except ImportError as e:
+        return None, TargetReport(name, status="skipped", reason=f"not installed: {e}")
+    t.replay_name = name  # the failures' replay commands name the target as it was given
+    d = describe(t)
+    return t, TargetReport(d["name"], d["version"], d["conventions"])
+
+
+def cmd_vectors_export(args) -> int:
+    from . import vectors as V
+
+    out = Path(args.out) if args.out else default_vectors_dir()
+    t0 = time.time()
+
+    def progress(i, n, fid):
+        if not args.quiet and sys.stderr.isatty():
+            print(f"\r{i + 1}/{n} {fid}"[:100].ljust(100), end="", file=sys.stderr, flush=True)
+
+    paths = V.export(out, args.id, progress)
+    if not args.quiet and sys.stderr.isatty():
+        print("\r" + " " * 100 + "\r", end="", file=sys.stderr)
+    n = sum(json.loads(p.read_text())["numberOfTests"] for p in paths)
+    print(f"wrote {len(paths)} vectors files ({n} tests) and schema.json to {out} in {time.time() - t0:.0f}s")
+    return EXIT_OK
+
+
+def cmd_vectors_check(args) -> int:
+    """Targets against the vectors, reported as `cgconform check` reports (table, JSON, JUnit, exit code)."""
+    from . import known as K
+    from . import vectors as V
+    from .check import exit_code, junit_xml
+    from .targets import UnknownTarget
+
+    folder, docs = _docs(args)
+    if not docs:
+        return EXIT_USAGE
+    try:
+        known = K.load(args.known) if args.known else None
+    except K.KnownFileError as e:
+        _err(f"cgconform vectors check: {e}")
+        return EXIT_USAGE
+    reports, stale = [], []
+    for name in args.target:
+        try:
+            target, rep = _load_target(name)
+        except UnknownTarget as e:
+            _err(f"cgconform vectors check: {e.args[0]}")
+            return EXIT_USAGE
+        reports.append(rep)
+        if target is None:
+            _err(f"{name}: skipped: {rep.reason}")
+            continue
+        t0 = time.time()
+        results = V.check(target, docs, args.dtype or V.DTYPES, set(args.tc) if args.tc else None)
+        rep.results = [dict(r.to_json(), id=r.ids[0]) for r in results]
+        st, note = K.apply(rep.results, known, (name, rep.name), vectors=True)
+        stale += [dict(d, targetName=rep.name) for d in st]
+        if note:
+            _err(f"{name}: {note}")
+        if not args.quiet:
+            n_bad = sum(r["status"] in ("fail", "error") for r in rep.results)
+            n = sum(r["examples"] for r in rep.results)
+            _err(f"{rep.name} {rep.version}: {n} tests in {len(rep.results)} groups, {n_bad} groups failing, "
+                 f"{time.time() - t0:.1f}s")
+    _show(reports, stale, args.known, "groups")
+    data = {"profile": "vectors", "vectors": str(folder), "targets": [r.to_json() for r in reports],
+            "staleDeviations": stale}
+    if args.json:
+        Path(args.json).write_text(json.dumps(data, indent=1))
+    if args.junit:
+        Path(args.junit).write_text(junit_xml(reports))
+    return exit_code(reports)
+
+
+def _the_target(cmd, name):
+    """(target, report) for a command that needs the one target; (None, report) after saying why not."""
+    from .targets import UnknownTarget
+
+    try:
+        target, rep = _load_target(name)
+    except UnknownTarget as e:
+        _err(f"cgconform {cmd}: {e.args[0]}")
+        return None, None
+    if target is None:
+        _err(f"cgconform {cmd}: {name}: {rep.reason}")
+    return target, rep
+
+
+def cmd_record(args) -> int:
+    from . import vectors as V
+
+    folder, docs = _docs(args)
+    if not docs:
+        return EXIT_USAGE
+    target, rep = _the_target("record", args.target)
+    if target is None:
+        return EXIT_USAGE
+    rec = V.record(target, docs)
+    Path(args.out).write_text(json.dumps(rec, indent=0, allow_nan=False) + "\n")
+    counts = {}
+    for c in rec["cases"].values():
+        counts[c["status"]] = counts.get(c["status"], 0) + 1
+    print(f"recorded {rep.name} {rep.version} on {len(rec['cases'])} tests ("
+          + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())) + f") to {args.out}")
+    return EXIT_OK
+
+
+def cmd_diff(args) -> int:
+    """The target now against its record: exit 1 on a regression."""
+    from . import vectors as V
+
+    try:
+        before = json.loads(Path(args.record).read_text())
+    except (OSError, json.JSONDecodeError):
+        before = None
+    if not isinstance(before, dict) or before.get("schema") != V.RECORD_SCHEMA:
+        _err(f"cgconform diff: {args.record} is not a record written by `cgconform record`")
+        return EXIT_USAGE
+    args.id = args.id or sorted(before.get("vectors", {}))
+    folder, docs = _docs(args)
+    if not docs:
+        return EXIT_USAGE
+    target, rep = _the_target("diff", args.target)
+    if target is None:
+        return EXIT_USAGE
+    d = V.diff(before, V.record(target, docs), args.factor)
+    print(f"{before.get('target')} {d['versions']['before']} (recorded) -> {rep.name} {d['versions']['after']} (now)")
+    labels = {"newlyFailing": "newly failing", "noLongerRun": "no longer run (unsupported now)",
+              "errorGrew": f"error grown more than {args.factor:g}x", "newlyPassing": "newly passing",
+              "errorShrank": f"error shrunk more than {args.factor:g}x", "added": "tests added", "removed": "tests removed"}
+    for k, label in labels.items():
+        rows = d[k]
+        print(f"  {label}: {len(rows)}")
+        for row in rows[:args.show]:
+            if "before" in row:
+                print(f"    {row['case']} {row['law']} [{row['dtype']}]: {row['before']['status']} "
+                      f"{row['before']['ratio']} -> {row['after']['status']} {row['after']['ratio']}")
+            else:
+                print(f"    {row['case']} {row['law']} [{row['dtype']}]")
+    if d["specChanged"]:
+        print("  vectors changed since the record (spec or oracle): " + ", ".join(d["specChanged"]))
+    print(f"{d['regressions']} regressions")
+    if args.json:
+        Path(args.json).write_text(json.dumps(d, indent=1))
+    return EXIT_VIOLATION if d["regressions"] else EXIT_OK
 
 
 def cmd_laws(args) -> int:
@@ -388,8 +586,45 @@ def parser() -> argparse.ArgumentParser:
     ck.add_argument("--json", help="write the results to this file")
     ck.add_argument("--junit", help="write JUnit XML to this file")
     ck.add_argument("--timeout", type=float, default=None, help="seconds per law and dtype before the target counts as hung")
+    ck.add_argument("--known", help="a known-deviations file: the failures it lists do not fail the run")
     ck.add_argument("--quiet", action="store_true")
     ck.set_defaults(fn=cmd_check)
+
+    vp = sub.add_parser("vectors", help="the conformance vectors: export them, check a target against them")
+    vsub = vp.add_subparsers(dest="vcmd", required=True)
+    ve = vsub.add_parser("export", help="write vectors/<ID>.json for every spec ID (and schema.json)")
+    ve.add_argument("--out", help="folder (default: the checkout's vectors/)")
+    ve.add_argument("--id", action="append", help="only this ID (repeatable)")
+    ve.add_argument("--quiet", action="store_true")
+    ve.set_defaults(fn=cmd_vectors_export)
+    vc = vsub.add_parser("check", help="check targets against the vectors (exit codes and JSON as `check`)")
+    vc.add_argument("--target", action="append", required=True, help="as for `check` (repeatable)")
+    vc.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
+    vc.add_argument("--id", action="append", help="only this ID (repeatable)")
+    vc.add_argument("--tc", action="append", type=int, help="only this tcId (repeatable; with --id)")
+    vc.add_argument("--dtype", action="append", choices=["float32", "float64"])
+    vc.add_argument("--known", help="a known-deviations file: the failures it lists do not fail the run")
+    vc.add_argument("--json", help="write the results to this file")
+    vc.add_argument("--junit", help="write JUnit XML to this file")
+    vc.add_argument("--quiet", action="store_true")
+    vc.set_defaults(fn=cmd_vectors_check)
+
+    rc = sub.add_parser("record", help="a target's answers and errors on the vectors, for `diff` later")
+    rc.add_argument("--target", required=True)
+    rc.add_argument("--out", required=True)
+    rc.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
+    rc.add_argument("--id", action="append", help="only this ID (repeatable)")
+    rc.set_defaults(fn=cmd_record)
+    df = sub.add_parser("diff", help="what changed since a record: exit 1 on a regression")
+    df.add_argument("record")
+    df.add_argument("--target", required=True)
+    df.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
+    df.add_argument("--id", action="append", help="only this ID (default: the record's)")
+    df.add_argument("--factor", type=float, default=10.0,
+                    help="an error (in units of the tolerance, at least 0.01) grown by more than this is a regression")
+    df.add_argument("--show", type=int, default=10, help="rows listed per kind of change")
+    df.add_argument("--json", help="write the changes to this file")
+    df.set_defaults(fn=cmd_diff)
 
     tg = sub.add_parser("targets", help="what can be checked: backends, versions")
     tg.add_argument("--json", action="store_true")

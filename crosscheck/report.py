@@ -14,6 +14,8 @@ def _cells(results, merge=False):
         cell = cells[key]
         if r.status in ("fail", "error"):
             cell[0] = "FAIL"
+        elif r.status == "known" and cell[0] in ("skip", "pass"):
+            cell[0] = "known"
         elif r.status == "pass" and cell[0] == "skip":
             cell[0] = "pass"
         if r.worst is not None:
@@ -26,7 +28,7 @@ def _fmt(cell) -> str:
     if status == "skip":
         return "-"
     w = "" if worst is None else (" inf" if not math.isfinite(worst) else f" {worst:.2g}")
-    return ("pass" if status == "pass" else "FAIL") + w
+    return {"pass": "pass", "known": "known"}.get(status, "FAIL") + w
 
 
 def _grid(results, targets, merge=False):

@@ -199,6 +199,39 @@ def _normalised(formula: Formula, ex: dict):
     return out if moved else None
 
 
+# How a right answer may differ from the oracle's, for the exported vectors (crosscheck/vectors.py):
+# ID -> fn(ex, dtype) -> {"equivalence": name, "members": [exact answers], ...extra fields}. Each
+# set-valued ID registers it beside its accuracy law, in the same terms as that law.
+ANSWER_SETS: dict = {}
+
+
+def answer_set(formula_id: str):
+    def deco(fn):
+        ANSWER_SETS[formula_id] = fn
+        return fn
+
+    return deco
+
+
+def answers(formula: Formula, ex: dict, dtype) -> dict:
+    """The right answers at exact inputs ``ex``: the ID's own answer set where it has one; else the
+    oracle's answer and, for a near-unit input, the normalised reading's (UNIT_READINGS), as
+    ``measure`` accepts; "either" where an exact output has components either value of which is
+    right (None in the oracle's answer)."""
+    fn = ANSWER_SETS.get(formula.id)
+    if fn is not None:
+        return fn(ex, dtype)
+    want = oracle_of(formula, dtype, ex)
+    if formula.exact_output:
+        return {"equivalence": "either" if None in flat(want) else "none", "members": [want]}
+    alt = _normalised(formula, ex)
+    if alt is not None and in_domain(formula, alt, dtype):
+        other = oracle_of(formula, dtype, alt)
+        if flat(other) != flat(want):
+            return {"equivalence": "any-of", "members": [want, other]}
+    return {"equivalence": "none", "members": [want]}
+
+
 def call_in_domain(target, formula: Formula, case: dict):
     try:
         return target.call(formula.id, **case)
@@ -349,7 +382,7 @@ def rejects_law(formula_id: str, strategy, argument: str, rule: str, name="rejec
         note_behaviour("silently wrong" if np.all(np.isfinite(arr)) else "partly NaN")
         raise Violation(f"bad input ({argument}: {rule}) gave {arr.tolist()!r}: silently wrong")
 
-    law(name, formula_id, strategy, f"rejects bad input: {argument} {rule}")(check)
+    law(name, formula_id, strategy, f"rejects bad input: {argument} {rule}", bad=(argument, rule))(check)
 
 
 # --- helpers for laws that compose several spec bounds --------------------------------------

@@ -27,6 +27,7 @@ from cgconform.spec.planes import unit_rule
 
 from .accuracy import call as _call, grid as _grid, compare as _compare, norm_mp as _norm2, need as _need  # shared helpers
 from .accuracy import finite_or_out_of_domain as _finite
+from .accuracy import answer_set, component_bounds
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
                        flat, in_domain, nan_law, rejects_law, skip_if_flushed, spec_bounds)
 from .law import OutOfDomain, Violation, dtype_of, law
@@ -373,6 +374,33 @@ examples_law("axis_angle.from_matrix", _aa_members)
 rejects_law("axis_angle.from_matrix", lambda dtype: st.sampled_from([{"R": R} for R in not_rotations(dtype)]),
             "R", SQ.ROTATION_RULE)
 
+def _canonical_members(members, ok):
+    return [m for m in members if ok(m)]
+
+
+@answer_set("axis_angle.from_matrix")
+def _aa_fm_answers(ex, dtype):
+    """As the accuracy law: [theta, a], and [2 pi - theta, -a] where an answer within theta's bound
+    of it can be canonical within that bound (2 pi - theta <= pi + 2 b); at theta = 0 any unit axis
+    (the axis' norm within 8 u of 1)."""
+    want = get("axis_angle.from_matrix").oracle(**ex)
+    if want[0] == 0:
+        return {"equivalence": "unit-axis", "members": [want], "axisNormTolerance": 8 * EX.unit_roundoff(dtype)}
+    b0 = component_bounds(get("axis_angle.from_matrix"), ex, dtype)[0]
+    return {"equivalence": "any-of",
+            "members": _canonical_members(_aa_candidates(want), lambda m: as_mp(m[0]) <= MP.pi + 2 * b0)}
+
+
+@answer_set("rotvec.from_matrix")
+def _rv_fm_answers(ex, dtype):
+    """r, and r - 2 pi a where an answer within the bound of it can be canonical (|r| <= pi within
+    the bound's 2-norm)."""
+    f = get("rotvec.from_matrix")
+    b = _norm2(component_bounds(f, ex, dtype))
+    return {"equivalence": "any-of",
+            "members": _canonical_members(_rv_fm_candidates(f.oracle(**ex), ex), lambda m: _norm2(m) <= MP.pi + 2 * b)}
+
+
 law("accuracy", "rotvec.from_matrix", _fm_cases,
     "agrees with the exact oracle within the spec's bound, as a set: r or r - 2 pi a (the same rotation; "
     "both canonical only at pi)", fixed=_special)(_set_accuracy("rotvec.from_matrix", _rv_fm_candidates))
@@ -634,7 +662,13 @@ def _q_set_accuracy(fid):
     return check
 
 
+def _w0_answers(fid):
+    cands = _w0_candidates(fid)
+    return lambda ex, dtype: {"equivalence": "any-of", "members": cands(get(fid).oracle(**ex), ex)}
+
+
 for _fid in ("rotvec.from_quat", "quat.to_axis_angle"):
+    answer_set(_fid)(_w0_answers(_fid))
     law("accuracy", _fid, _uq_cases,
         "agrees with the exact oracle within the spec's bound; at w = 0 exactly (theta = pi) as a set: r or -r "
         "(axis-angle: [pi, a] or [pi, -a]), both right, since q and -q are one rotation", fixed=_uq_fixed)(

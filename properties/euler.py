@@ -28,6 +28,7 @@ from cgconform.spec.quaternions import polar_factor
 
 from .accuracy import call as _call, grid as _grid, compare as _compare  # shared helpers
 from .accuracy import geodesic as _geodesic, norm_mp as _fro
+from .accuracy import answer_set
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, component_bounds, exact_inputs, exact_of,
                        examples_law, flat, flushes, nan_law, rejects_law, skip_if_flushed, spec_bounds)
 from .accuracy import finite_or_out_of_domain as _finite
@@ -490,6 +491,42 @@ def _fq_lock(ex):
     return S.lock_measure_quat(ex["q"], ex["seq"])
 
 
+def _set_answers(fid, exact_rotation, lock_measure):
+    """The vectors' form of _set_check: the oracle's angles; the exact rotation rounded to float64 with
+    GEO_C u plus that rounding (|Q - fl(Q)|_F bounds its geodesic share) as its tolerance; and whether
+    the outer angles are judged (lock measure above ANGLE_BAND u)."""
+    def answers(ex, dtype):
+        Q = exact_rotation(ex)
+        Qr = [[float(as_mp(x)) for x in row] for row in Q]
+        rounding = _fro([as_mp(x) - as_mp(to_fraction(y)) for x, y in zip(_flat(Q), _flat(Qr))])
+        u = MP.mpf(unit_roundoff(dtype))
+        return {"equivalence": "euler-set", "members": [get(fid).oracle(**ex)], "rotation": Qr,
+                "rotationTolerance": S.GEO_C * u + rounding, "outerJudged": bool(lock_measure(ex) > S.ANGLE_BAND * u)}
+
+    return answers
+
+
+def _flat(m):
+    return [x for row in m for x in row]
+
+
+def euler_set_judge(got, seq, dtype, want, tol, rotation, rotation_tol, outer_judged):
+    """A vectors file's euler-set rule (the accuracy law's, on rounded data): canonical ranges, the
+    rebuilt rotation within rotation_tol of ``rotation`` (geodesic), the middle angle within tol[1],
+    the outer ones (mod 2 pi) within theirs where outer_judged. The worst ratio; Violation above 1."""
+    _ranges(got, seq, dtype)
+    rebuilt = S._to_matrix(exact_of(got), seq)
+    Q = [[to_fraction(x) for x in row] for row in rotation]
+    worst = check_errors([_geodesic(rebuilt, Q)], [as_mp(rotation_tol)], f"{seq}: the rebuilt rotation", "radians")
+    g = [as_mp(to_fraction(x)) for x in got]
+    w = [as_mp(to_fraction(x)) for x in want]
+    worst = max(worst, check_errors([abs(g[1] - w[1])], [as_mp(tol[1])], f"{seq}: the middle angle"))
+    if outer_judged:
+        worst = max(worst, check_errors([abs(_wrap(g[n] - w[n])) for n in (0, 2)], [as_mp(tol[0]), as_mp(tol[2])],
+                                        f"{seq}: the outer angles"))
+    return worst
+
+
 SET_DOC = ("in the canonical ranges; the rebuilt rotation (exact, from the answer) within GEO_C u of the exact "
            "one in the geodesic angle (2 asin(|A - B|_F / (2 sqrt 2))) everywhere, the lock included; the "
            "middle angle within its bound everywhere, and the outer angles (modulo 2 pi) within theirs (kappa "
@@ -506,6 +543,7 @@ def _fm_accuracy(target, c):
     return _set_check(target, "euler.from_matrix", c, _polar, _fm_lock)
 
 
+answer_set("euler.from_matrix")(_set_answers("euler.from_matrix", _polar, _fm_lock))
 nan_law("euler.from_matrix", rotations)
 rejects_law("euler.from_matrix", lambda dtype: st.builds(lambda R, s: {"R": R, "seq": s},
                                                          st.sampled_from(not_rotations(dtype)), seqs()),
@@ -630,6 +668,7 @@ def _fq_accuracy(target, c):
     return _set_check(target, "euler.from_quat", c, _fq_rotation, _fq_lock)
 
 
+answer_set("euler.from_quat")(_set_answers("euler.from_quat", _fq_rotation, _fq_lock))
 nan_law("euler.from_quat", quats)
 rejects_law("euler.from_quat", lambda dtype: st.builds(lambda q, s: {"q": q, "seq": s},
                                                        st.sampled_from(not_unit_quaternions(dtype)), seqs()),

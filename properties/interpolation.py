@@ -28,6 +28,7 @@ from cgconform.spec import interpolation as S
 from cgconform.spec.exact import MP, to_fraction, to_mp, unit_roundoff
 
 from .accuracy import call as _call, need as _need  # shared helpers
+from .accuracy import answer_set
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
                        flat, flushes, in_domain, measure, nan_law, rejects_law, spec_bounds)
 from .accuracy import finite_or_out_of_domain as _finite
@@ -219,6 +220,12 @@ def _slerp_accuracy(target, c):
         except Violation as v:
             best = best or v
     raise best
+
+
+@answer_set("quat.slerp")
+def _slerp_answers(ex, dtype):
+    opts = _slerp_options(ex["q1"], ex["q2"], ex["u"], dtype)
+    return {"equivalence": "any-of" if len(opts) > 1 else "none", "members": opts}
 
 
 nan_law("quat.slerp", _slerp_cases)

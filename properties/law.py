@@ -58,6 +58,7 @@ class Law:
     dtypes: tuple = ("float32", "float64")
     needs: str | None = None  # a target capability the law uses (e.g. "vjp"); skipped without it
     cost: int = 1  # examples run = the profile's count / cost (an example costs ~cost others)
+    bad: tuple = ()  # a rejects law's (argument, rule): the bad-input class it draws
 
     @property
     def primary(self) -> str:
@@ -67,7 +68,7 @@ class Law:
 LAWS: dict[str, Law] = {}
 
 
-def law(name: str, ids, strategy, doc: str, fixed=None, dtypes=("float32", "float64"), needs=None, cost=1):
+def law(name: str, ids, strategy, doc: str, fixed=None, dtypes=("float32", "float64"), needs=None, cost=1, bad=()):
     """Register the decorated check as a law."""
     ids = (ids,) if isinstance(ids, str) else tuple(ids)
 
@@ -75,7 +76,7 @@ def law(name: str, ids, strategy, doc: str, fixed=None, dtypes=("float32", "floa
         full = name if ":" in name else f"{ids[0]}:{name}"
         if full in LAWS:
             raise ValueError(f"duplicate law {full}")
-        LAWS[full] = Law(full, ids, strategy, check, doc, fixed, dtypes, needs, cost)
+        LAWS[full] = Law(full, ids, strategy, check, doc, fixed, dtypes, needs, cost, bad)
         return check
 
     return deco

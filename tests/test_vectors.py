@@ -1,0 +1,299 @@
+"""The conformance vectors (vectors/, crosscheck/vectors.py): schema-valid, complete, reproducible,
+right (impl passes them on every backend, the planted bugs fail them), and the commands that use
+them: `vectors check`, `record`, `diff`, known deviations."""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from collections import Counter
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import pytest
+
+from cgconform.crosscheck import vectors as V
+from cgconform.properties import ImplTarget, all_laws
+from cgconform.spec import all_formulas, get
+
+from .planted import all_planted, planted_target
+
+ROOT = Path(__file__).resolve().parents[1]
+VEC = ROOT / "vectors"
+IDS = [f.id for f in all_formulas()]
+CONVERSIONS = [f.id for f in all_formulas() if f.chapter in (6, 7, 8)]
+
+
+def cli(*args, timeout=900):
+    return subprocess.run([sys.executable, "-m", "cgconform.crosscheck.cli", *map(str, args)], capture_output=True,
+                          text=True, cwd=ROOT, timeout=timeout)
+
+
+def doc(fid):
+    return json.loads((VEC / f"{fid}.json").read_text())
+
+
+def cases_in(d):
+    return [t for g in d["testGroups"] for t in g["tests"]]
+
+
+# --- the files --------------------------------------------------------------------------------------
+
+def test_every_spec_id_has_a_file_and_nothing_else_is_there():
+    files = {p.stem for p in VEC.glob("*.json")} - {"schema"}
+    assert files == set(IDS)  # every ID has an exact oracle, so every ID has vectors
+
+
+def test_schema_file_is_the_exported_schema_and_a_valid_schema():
+    assert json.loads((VEC / "schema.json").read_text()) == V.SCHEMA
+    jsonschema.Draft202012Validator.check_schema(V.SCHEMA)
+
+
+@pytest.mark.parametrize("fid", IDS)
+def test_file_is_schema_valid_with_unique_tcids_and_right_counts(fid):
+    d = doc(fid)
+    errors = list(jsonschema.Draft202012Validator(V.SCHEMA).iter_errors(d))
+    assert not errors, [f"{list(e.path)}: {e.message[:200]}" for e in errors[:3]]
+    assert d["specId"] == fid
+    ids = [t["tcId"] for t in cases_in(d)]
+    assert ids == list(range(1, len(ids) + 1)) and d["numberOfTests"] == len(ids)
+    used = {f for t in cases_in(d) for f in t["flags"]}
+    assert used == set(d["notes"])  # every flag explained, no note without a test
+    laws = {l.name for l in all_laws()}
+    assert all(g["law"] in laws and g["law"].startswith(fid + ":") for g in d["testGroups"])
+    # float32 groups hold float32 values exactly (written as the doubles they are)
+    for g in d["testGroups"]:
+        if g["dtype"] == "float32":
+            for t in g["tests"]:
+                for v in t["inputs"].values():
+                    if not isinstance(v, str) and v is not None:
+                        a = np.asarray(V._nest(V.unnum, v), dtype=np.float64)
+                        assert np.array_equal(a.astype(np.float32).astype(np.float64), a, equal_nan=True)
+
+
+def test_cases_cover_the_regimes_the_bad_input_and_the_errata():
+    for fid in CONVERSIONS:
+        assert doc(fid)["numberOfTests"] >= 250, fid  # several hundred per conversion
+    flags = {fid: Counter(f for t in cases_in(doc(fid)) for f in t["flags"]) for fid in IDS}
+    for fid in ("euler.from_matrix", "euler.from_quat", "euler.to_matrix", "euler.to_quat"):
+        assert flags[fid]["GimbalLock"] >= 20, fid
+    assert flags["quat.from_matrix"]["TraceNearMinusOne"] >= 10
+    assert flags["rotation.align"]["Antiparallel"] >= 3 and flags["rotation.align"]["Parallel"] >= 3
+    for fid in ("rotvec.from_quat", "quat.to_axis_angle", "axis_angle.from_matrix"):
+        assert flags[fid]["NearPi"] >= 10 and flags[fid]["NearZero"] >= 10, fid
+    for fid in IDS:
+        d = doc(fid)
+        f = get(fid)
+        assert flags[fid]["Random"] or flags[fid]["EdgeCase"], fid
+        if any(a.kind in ("point", "vector") for a in f.inputs) and flags[fid]["Random"] >= V.SCALED_CASES:
+            assert flags[fid]["Scaled"], fid
+        if f.examples and any(l.name == f"{fid}:seed_examples" for l in all_laws()):
+            assert flags[fid]["SeedExample"], fid
+        groups = {g["law"] for g in d["testGroups"]}
+        for l in all_laws():  # every bad-input class of every rejects law, and NaN input
+            if l.ids == (fid,) and (l.bad or l.name.endswith(":nan")):
+                assert l.name in groups, l.name
+    literal = {p.erratum for p in all_planted() if p.erratum and p.backend == "numpy"}
+    flagged = " ".join(t["comment"] for fid in IDS for t in cases_in(doc(fid)) if "Erratum" in t["flags"])
+    missing = {k for k in literal if k not in flagged}
+    # the seed's normalised slerp differs from slerp only in what quat.slerp:endpoints sees (u = 0, 1 exactly,
+    # bit for bit), never by more than the accuracy bound; the seed's conjugate for the inverse differs only
+    # for non-unit q, outside quat.rotate's domain (its bad input, where literal versions, which check
+    # nothing, are not run): no valid case can show either
+    assert missing == {"seed-slerp-normalize", "seed-rotate-conjugate-as-inverse"}
+    assert not any("Erratum" in t["flags"] for fid in IDS for t in cases_in(doc(fid)) if t["result"] == "invalid")
+
+
+def test_expected_values_are_the_oracle_correctly_rounded():
+    """Spot check by an independent path: Python's float() of the oracle's exact value (a correctly rounded
+    division of integers) equals expected in float64; in float32, numpy's rounding of that double may differ
+    from one correct rounding at a tie only, by one float32 ulp."""
+    from cgconform.properties.accuracy import exact_inputs
+    from cgconform.spec.exact import to_fraction
+
+    for fid in ("quat.to_matrix", "rotvec.to_quat", "euclid.cross", "view.perspective"):
+        f = get(fid)
+        for g in doc(fid)["testGroups"]:
+            for t in [t for t in g["tests"] if t["result"] == "valid"][:30]:
+                exact = V._flat(f.oracle(**exact_inputs(f, V.case_of(f, t, g["dtype"]))))
+                want = [float(np.float64(float(to_fraction(x))).astype(g["dtype"])) for x in exact]
+                got = [V.unnum(x) for x in V._flat(t["expected"])]
+                ulp32 = [float(np.spacing(np.float32(abs(w)))) for w in want]
+                assert all(a == b or (g["dtype"] == "float32" and abs(a - b) <= u) for a, b, u in
+                           zip(got, want, ulp32)), (fid, t["tcId"], got, want)
+
+
+# --- reproducible ----------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("fid", IDS)
+def test_committed_vectors_equal_a_fresh_export(tmp_path, fid):
+    V.export(tmp_path, [fid])
+    assert (tmp_path / f"{fid}.json").read_bytes() == (VEC / f"{fid}.json").read_bytes(), (
+        f"vectors/{fid}.json is not what the spec and oracle give now: run `cgconform vectors export` and review the diff")
+
+
+def test_export_twice_in_one_process_is_byte_identical(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    V.export(a, ["quat.slerp", "euler.from_quat"])
+    V.export(b, ["euler.from_quat", "quat.slerp"])
+    for name in ("quat.slerp.json", "euler.from_quat.json", "schema.json"):
+        assert (a / name).read_bytes() == (b / name).read_bytes()
+
+
+# --- right: impl passes, planted bugs fail -----------------------------------------------------------
+
+@pytest.mark.parametrize("backend", ["numpy", "torch"])
+def test_impl_passes_every_vector(backend):
+    results = V.check(ImplTarget(backend), V.load(VEC))
+    bad = [(r.law, r.dtype, r.message) for r in results if r.status != "pass"]
+    assert not bad, bad[:5]
+    assert sum(r.examples for r in results) >= 15000
+
+
+JAX_IDS = ["quat.from_matrix", "rotvec.from_quat", "euler.from_quat", "quat.slerp", "view.ortho_zo", "quat.inverse"]
+
+
+def test_impl_jax_passes_the_vectors_where_it_flushes_subnormals():
+    """jax flushes subnormals: its Subnormal cases are not checked and toleranceFTZ applies. (All 93 IDs pass
+    too, `cgconform vectors check --target impl-jax`; jax's eager dispatch makes that 80 s, so CI checks IDs
+    with subnormal inputs and outputs and the answer sets.)"""
+    results = V.check(ImplTarget("jax"), V.load(VEC, JAX_IDS))
+    bad = [(r.law, r.dtype, r.message) for r in results if r.status != "pass"]
+    assert not bad, bad[:5]
+
+
+def test_planted_bugs_that_an_exported_law_catches_fail_the_vectors():
+    """The vectors alone catch every planted bug (tests/planted) caught by a law whose cases they carry
+    (accuracy, seed examples, bad input, NaN); 386 of the 391 numpy ones. The other five are caught only by
+    laws between IDs or on exact endpoints, which a table of cases cannot express."""
+    docs = {d["specId"]: d for d in V.load(VEC)}
+    missed = []
+    for p in all_planted():
+        if p.backend != "numpy":
+            continue
+        exported = {g["law"] for g in docs[p.id]["testGroups"]}
+        if not exported & set(p.catches):
+            continue
+        if not any(r.status == "fail" for r in V.check(planted_target(p), [docs[p.id]], p.dtypes)):
+            missed.append(p.name)
+    assert not missed
+
+
+# --- the commands --------------------------------------------------------------------------------
+
+def test_vectors_check_json_and_exit_codes(tmp_path):
+    out = tmp_path / "ok.json"
+    r = cli("vectors", "check", "--target", "impl-numpy", "--id", "quat.to_matrix", "--json", out, "--quiet")
+    assert r.returncode == 0, r.stdout + r.stderr
+    (t,) = json.loads(out.read_text())["targets"]
+    assert t["status"] == "checked" and t["version"]
+    fields = {"id", "law", "status", "worst", "bound", "ratio", "metric", "counterexample", "replay", "examples",
+              "failing", "dtype"}
+    assert all(fields <= set(x) and x["status"] == "pass" for x in t["results"])
+
+    bad = tmp_path / "bad.json"
+    r = cli("vectors", "check", "--target", "tests.targets.planted_adapters:TransposedMatrix", "--id", "quat.to_matrix",
+            "--json", bad, "--quiet")
+    assert r.returncode == 1, r.stdout + r.stderr
+    (t,) = json.loads(bad.read_text())["targets"]
+    acc = next(x for x in t["results"] if x["law"] == "quat.to_matrix:accuracy" and x["dtype"] == "float64")
+    assert acc["status"] == "fail" and acc["failing"] and acc["ratio"] > 1 and acc["counterexample"]["tcId"]
+    # the replay command reproduces the failure on that one test
+    replay = acc["replay"].split()
+    assert replay[:3] == ["cgconform", "vectors", "check"]
+    r = cli(*replay[1:], "--quiet")
+    assert r.returncode == 1 and "1 of 1 tests fail" in r.stdout, r.stdout
+
+    assert cli("vectors", "check", "--target", "no-such-target").returncode == 2
+    assert cli("vectors", "check", "--target", "impl-numpy", "--vectors", tmp_path / "none").returncode == 2
+
+
+MUST_HAVE = ["scipy", "opencv", "kornia", "roma", "jax-scipy"]
+
+
+@pytest.mark.parametrize("name", MUST_HAVE)
+def test_must_have_targets_check_record_and_diff(tmp_path, name):
+    ids = {"scipy": ["quat.slerp", "euler.from_matrix"], "opencv": ["rotvec.from_matrix", "rotvec.to_matrix"],
+           "kornia": ["quat.to_matrix", "rotvec.to_quat"], "roma": ["quat.from_matrix", "quat.mul"],
+           "jax-scipy": ["rotvec.from_quat"]}[name]
+    sel = [a for i in ids for a in ("--id", i)]
+    out = tmp_path / "c.json"
+    r = cli("vectors", "check", "--target", name, *sel, "--json", out, "--quiet")
+    (t,) = json.loads(out.read_text())["targets"]
+    assert t["status"] == "checked" and t["results"], r.stderr
+    failing = any(x["status"] == "fail" for x in t["results"])
+    assert r.returncode == (1 if failing else 0), r.stdout
+    assert any(x["status"] == "pass" for x in t["results"])
+    rec = tmp_path / "rec.json"
+    assert cli("record", "--target", name, "--out", rec, *sel).returncode == 0
+    data = json.loads(rec.read_text())
+    assert data["target"] == name and data["version"] == t["version"] and set(data["vectors"]) == set(ids)
+    statuses = Counter(c["status"] for c in data["cases"].values())
+    assert statuses["pass"] > 0 and statuses["fail"] == sum(len(x["failing"]) for x in t["results"])
+    r = cli("diff", rec, "--target", name)  # the same library again: nothing changed
+    assert r.returncode == 0 and "0 regressions" in r.stdout, r.stdout + r.stderr
+
+
+def test_diff_finds_the_regression_between_two_releases(tmp_path):
+    rec1, rec2 = tmp_path / "r1.json", tmp_path / "r2.json"
+    sel = ["--id", "quat.slerp", "--id", "quat.to_matrix"]
+    assert cli("record", "--target", "tests.targets.versioned:Release1", "--out", rec1, *sel).returncode == 0
+    out = tmp_path / "d.json"
+    r = cli("diff", rec1, "--target", "tests.targets.versioned:Release2", "--json", out)
+    assert r.returncode == 1, r.stdout + r.stderr
+    d = json.loads(out.read_text())
+    assert d["versions"] == {"before": "1.0", "after": "2.0"}
+    assert d["newlyFailing"] and all(row["law"].startswith("quat.slerp:") for row in d["newlyFailing"])
+    assert not d["newlyPassing"] and d["regressions"] == len(d["newlyFailing"]) + len(d["errorGrew"])
+    # back to release 1: the same tests pass again, which is no regression
+    assert cli("record", "--target", "tests.targets.versioned:Release2", "--out", rec2, *sel).returncode == 0
+    r = cli("diff", rec2, "--target", "tests.targets.versioned:Release1", "--json", out)
+    assert r.returncode == 0, r.stdout
+    assert len(json.loads(out.read_text())["newlyPassing"]) == len(d["newlyFailing"])
+    # an error grown 64 ulps, still within the bound, is a regression by the factor
+    r = cli("diff", rec1, "--target", "tests.targets.versioned:Release21", "--json", out)
+    d = json.loads(out.read_text())
+    assert r.returncode == 1 and d["errorGrew"] and not d["newlyFailing"], r.stdout
+    assert all(row["law"].startswith("quat.to_matrix:") for row in d["errorGrew"])
+    assert cli("diff", rec1, "--target", "tests.targets.versioned:Release21", "--factor", "1e9").returncode == 0
+    # a release without slerp: every slerp test that passed is no longer run, a regression
+    r = cli("diff", rec1, "--target", "tests.targets.versioned:Release3", "--json", out)
+    d = json.loads(out.read_text())
+    assert r.returncode == 1 and d["noLongerRun"] and not d["removed"], r.stdout
+    assert {row["law"].split(":")[0] for row in d["noLongerRun"]} == {"quat.slerp"}
+
+
+def test_known_deviations_accept_only_what_they_list(tmp_path):
+    target = "tests.targets.planted_adapters:TransposedMatrix"
+    sel = ["--id", "quat.to_matrix", "--dtype", "float64"]
+    base = tmp_path / "base.json"
+    assert cli("vectors", "check", "--target", target, *sel, "--json", base, "--quiet").returncode == 1
+    (t,) = json.loads(base.read_text())["targets"]
+    failing = [x for x in t["results"] if x["status"] == "fail"]
+    known = tmp_path / "known.json"
+    devs = [{"law": x["law"], "dtype": "float64", "tcIds": x["failing"], "reason": "documented"} for x in failing]
+    known.write_text(json.dumps({"target": target, "deviations": devs + [
+        {"law": "quat.to_matrix:nan", "reason": "passes: stale"}]}))
+    out = tmp_path / "k.json"
+    r = cli("vectors", "check", "--target", target, *sel, "--known", known, "--json", out)
+    assert r.returncode == 0, r.stdout
+    assert "stale known deviation" in r.stdout and "quat.to_matrix:nan" in r.stdout
+    res = json.loads(out.read_text())["targets"][0]["results"]
+    assert {x["law"] for x in res if x["status"] == "known"} == {x["law"] for x in failing}
+    # one tcId short of the failures: the gate fails again
+    devs[0]["tcIds"] = devs[0]["tcIds"][1:]
+    known.write_text(json.dumps({"target": target, "deviations": devs}))
+    assert cli("vectors", "check", "--target", target, *sel, "--known", known, "--quiet").returncode == 1
+    # the same file format gates `cgconform check` (by law and dtype): list what fails, then it passes
+    first = tmp_path / "first.json"
+    args = ["check", "--target", target, "--id", "quat.to_matrix", "--dtype", "float64", "--profile", "quick", "--quiet"]
+    assert cli(*args, "--json", first).returncode == 1
+    laws = sorted({x["law"] for x in json.loads(first.read_text())["targets"][0]["results"] if x["status"] == "fail"})
+    known.write_text(json.dumps({"deviations": [{"law": l, "dtype": "float64", "reason": "documented"} for l in laws]}))
+    r = cli(*args, "--known", known)
+    assert r.returncode == 0 and "known" in r.stdout, r.stdout
+    known.write_text(json.dumps({"deviations": [{"law": l, "reason": "documented"} for l in laws[1:]]}))
+    assert cli(*args, "--known", known).returncode == 1
+    known.write_text("{not json")
+    assert cli("vectors", "check", "--target", target, *sel, "--known", known).returncode == 2
