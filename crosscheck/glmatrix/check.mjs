@@ -180,7 +180,7 @@ export function judge(test, got, exact = test.tolerance === undefined) {
   else if (eq === 'sign') members.push([nest((x) => -unnum(x), test.expected), test.tolerance]);
   let best = Infinity, detail = '';
   for (let [want, tol] of members) {
-    want = flat(want).map(unnum); tol = flat(tol);
+    want = flat(want).map(unnum); tol = flat(tol).map(unnum);
     if (have.length !== want.length) throw new Violation(`got ${have.length} components, expected ${want.length}`, Infinity);
     const n = eq === 'unit-axis' ? 1 : want.length;
     let worst = 0, at = 0, pass = true;
