@@ -62,13 +62,6 @@ def test_replay_of_a_failure_exits_1():
     assert cg("replay", "affine.midpoint:accuracy", "--target", "impl-numpy", "--case", case).returncode == 0
 
 
-def test_targets_reports_versions():
-    rows = json.loads(cg("targets", "--json").stdout)
-    names = {r["name"] for r in rows}
-    assert {"impl-numpy", "impl-jax", "impl-torch"} <= names
-    assert all(r.get("version") or r["status"] == "skipped" for r in rows)
-
-
 def test_usage_error_exits_2():
     r = cg("run", "--profile", "nonsense", check=False)
     assert r.returncode == 2

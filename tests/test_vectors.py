@@ -212,6 +212,7 @@ def test_vectors_check_json_and_exit_codes(tmp_path):
 MUST_HAVE = ["scipy", "opencv", "kornia", "roma", "jax-scipy"]
 
 
+@pytest.mark.filterwarnings("ignore::UserWarning")  # scipy warns at the gimbal lock, as documented
 @pytest.mark.parametrize("name", MUST_HAVE)
 def test_must_have_targets_check_record_and_diff(tmp_path, name):
     """`vectors check` on the library by the command line (JSON, exit code); record and diff in process
