@@ -9,11 +9,13 @@ _targets = {}
 
 
 def _profile(backend):
-    """The suite's profile; jax, whose eager dispatch makes each case several times dearer than on
-    numpy or torch (the same source), runs the quick profile (its 15 examples plus every law's fixed
-    edge cases) when the suite runs the default one, to keep `make test` within its 10 minutes.
-    `cgconform run` (make run) runs jax at the default profile, and `make thorough` at 1000."""
-    return "quick" if backend == "jax" and PROFILE == "default" else PROFILE
+    """The suite's profile; jax and torch run the same source as numpy, and run the quick profile
+    (15 examples plus every law's fixed edge cases) when the suite runs the default one, to keep
+    `make test` within its 10 minutes: jax's eager dispatch makes each case several times dearer,
+    and torch's 40 examples cost 45 s. numpy runs the default's 40; torch and numpy also pass all
+    19,102 conformance vectors here (tests/test_vectors.py). `cgconform run` (make run) runs jax and
+    torch at the default profile, and `make thorough` at 1000."""
+    return "quick" if backend in ("jax", "torch") and PROFILE == "default" else PROFILE
 
 
 def _target(backend):
