@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from cgconform.properties.accuracy import flat as _flat
+
 SCHEMA_NAME = "cgconform-vectors"
 SCHEMA_VERSION = 1
 DTYPES = ("float64", "float32")
@@ -200,12 +202,6 @@ def _nest(f, v):
     return f(v)
 
 
-def _flat(v):
-    if isinstance(v, (list, tuple)):
-        return [x for item in v for x in _flat(item)]
-    return [v]
-
-
 def _like(template, values):
     """``values`` (flat) in the nesting of ``template``."""
     it = iter(values)
@@ -263,7 +259,7 @@ def _laws_of(fid):
 def _sources(formula, dtype):
     """(law name, origin, case) for every case of the file's dtype group, in a fixed order (only
     from laws that speak about the dtype)."""
-    from cgconform.properties.accuracy import _example_cases
+    from cgconform.properties.accuracy import _example_cases, representable
 
     laws = {l.name.split(":", 1)[1]: l for l in _laws_of(formula.id) if dtype.name in l.dtypes}
     main = laws.get("accuracy") or laws.get("table")
@@ -271,7 +267,7 @@ def _sources(formula, dtype):
         return
     n = SAMPLE.get(formula.chapter, SAMPLE_OTHER)
     for case, ex in _example_cases(formula, dtype):
-        if _representable(formula, case, ex):  # an example the dtype cannot hold exactly says nothing
+        if representable(formula, case, ex):  # an example the dtype cannot hold exactly says nothing
             yield "seed_examples" if "seed_examples" in laws else main.name.split(":")[1], f"seed: {ex.source}", case
     for case in (main.fixed(dtype) if main.fixed else []):
         yield main.name.split(":")[1], "edge", case
@@ -310,17 +306,6 @@ def _scaled(formula, drawn, dtype) -> list:
                 c[name] = (np.asarray(case[name], dtype=np.float64) * 2.0 ** e).astype(dtype)
             out.append(c)
     return out
-
-
-def _representable(formula, case, ex) -> bool:
-    from cgconform.properties.accuracy import _exactly
-    from cgconform.spec import exact as X
-
-    for arg in formula.inputs:
-        v = case[arg.name]
-        if isinstance(v, np.ndarray) and X.fractions_of(v) != _exactly(ex.inputs[arg.name]):
-            return False
-    return True
 
 
 def _inputs_json(formula, case) -> dict:
@@ -452,8 +437,9 @@ def _lock(formula, ex):
         return None
     try:
         if "angles" in ex:
-            b = ex["angles"][1]
-            return float(abs(math.cos(b)) if E.is_tait_bryan(ex["seq"]) else abs(math.sin(b)))
+            from cgconform.properties.euler import _lock_measure
+
+            return float(_lock_measure(ex["angles"], ex["seq"]))
         if "R" in ex:
             return float(E.lock_measure_matrix(ex["R"], ex["seq"]))
         if "q" in ex:
@@ -862,11 +848,9 @@ def _rejection(formula, test, target, e) -> str | None:
         return None if arg is None or e.argument == arg else f"the error names {e.argument!r}, not {arg!r}"
     if test["expect"] == "raise":
         return "the spec's NaN policy asks for a DomainError"
-    own = (ValueError, ArithmeticError) + ((KeyError,) if any(
-        a.name == test.get("argument") and a.kind == "choice" for a in formula.inputs) else ())
-    if getattr(target, "strict_errors", False) or not isinstance(getattr(e, "original", None), own):
-        return "not a rejection of the input (a crash)"
-    return None
+    from cgconform.properties.accuracy import own_rejection
+
+    return None if own_rejection(formula, target, test.get("argument", ""), e) else "not a rejection of the input (a crash)"
 
 
 def check(target, docs, dtypes=DTYPES, tc=None, outcomes=None):

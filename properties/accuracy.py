@@ -277,10 +277,8 @@ def examples_law(formula_id: str, equivalents=None):
         case = dict(case)
         i = case.pop("_example")
         ex = formula.examples[i]
-        for arg in formula.inputs:  # an example that the dtype cannot hold exactly says nothing
-            v = case[arg.name]
-            if isinstance(v, np.ndarray) and X.fractions_of(v) != _exactly(ex.inputs[arg.name]):
-                raise OutOfDomain("example not representable in this dtype")
+        if not representable(formula, case, ex):  # an example the dtype cannot hold exactly says nothing
+            raise OutOfDomain("example not representable in this dtype")
         expected = _exactly(ex.expected)
         got = call_in_domain(target, formula, case)
         members = equivalents(expected) if equivalents else [expected]
@@ -299,6 +297,12 @@ def examples_law(formula_id: str, equivalents=None):
     law("seed_examples", formula_id, None,
         "reproduces the seed's worked examples: " + "; ".join(sorted({e.source for e in formula.examples})),
         fixed=lambda dtype: [dict(c, _example=i) for i, (c, _) in enumerate(_example_cases(formula, dtype))])(check)
+
+
+def representable(formula: Formula, case: dict, example) -> bool:
+    """Does the case (an example's inputs cast to a dtype) hold the example's inputs exactly?"""
+    return all(not isinstance(case[a.name], np.ndarray) or X.fractions_of(case[a.name]) == _exactly(example.inputs[a.name])
+               for a in formula.inputs)
 
 
 def _exactly(v):
@@ -354,6 +358,14 @@ def _choices(formula) -> set:
     return {a.name for a in formula.inputs if a.kind == "choice"}
 
 
+def own_rejection(formula: Formula, target, argument: str, error) -> bool:
+    """Does another library's own error (a TargetError) reject bad input in ``argument``? A
+    ValueError or ArithmeticError does, or a KeyError where the argument is a name (an unknown
+    sequence looked up in a table); nothing does on a target with strict_errors."""
+    own = (ValueError, ArithmeticError) + ((KeyError,) if argument in _choices(formula) else ())
+    return not getattr(target, "strict_errors", False) and isinstance(getattr(error, "original", None), own)
+
+
 def rejects_law(formula_id: str, strategy, argument: str, rule: str, name="rejects"):
     """Bad input is rejected: a raised error (DomainError naming ``argument`` from impl) or NaN;
     a finite answer is silently wrong."""
@@ -368,10 +380,7 @@ def rejects_law(formula_id: str, strategy, argument: str, rule: str, name="rejec
             note_behaviour("raises DomainError")
             return None
         except TargetError as e:
-            # another library's own error rejects: a ValueError or ArithmeticError, or a KeyError
-            # where the bad argument is a name (an unknown sequence looked up in a table)
-            own = (ValueError, ArithmeticError) + ((KeyError,) if argument in _choices(formula) else ())
-            if not getattr(target, "strict_errors", False) and isinstance(e.original, own):
+            if own_rejection(formula, target, argument, e):
                 note_behaviour(f"raises {type(e.original).__name__}")
                 return None  # another library's own error: rejected, reported as behaviour
             raise Violation(f"bad input ({argument}: {rule}) raised {e}, not a DomainError naming {argument!r}") from None

@@ -312,7 +312,6 @@ def _lock_fixed(dtype):
 def _gimbal_lock(target, c):
     dt = dtype_of(c)
     seq, a, t = c["seq"], c["angles"], float(c["t"])
-    u = unit_roundoff(dt)
     sigma = S.lock_sign(seq, S.lock_angles(seq)[c["lock"]])
     worst = 0.0
     for away in (0.0, 0.5):
@@ -459,20 +458,9 @@ def _set_check(target, fid, c, exact_rotation, lock_measure):
         raise Violation(f"dtype not preserved: {dt} in, {got.dtype} out", math.inf)
     if not np.all(np.isfinite(got)):
         raise Violation(f"{c['seq']}: non-finite angles {got.tolist()}", math.inf)
-    _ranges(got, c["seq"], dt)
-    seq = c["seq"]
-    Q = exact_rotation(ex)
     u = MP.mpf(unit_roundoff(dt))
-    rebuilt = S._to_matrix(exact_of(got), seq)
-    worst = check_errors([_geodesic(rebuilt, Q)], [S.GEO_C * u], f"{seq}: the rebuilt rotation of {got.tolist()}")
-    want = f.oracle(**ex)
-    bounds = component_bounds(f, ex, dt, flushes(target))
-    g = [as_mp(to_fraction(x)) for x in got]
-    worst = max(worst, check_errors([abs(g[1] - want[1])], [bounds[1]], f"{seq}: the middle angle"))
-    if lock_measure(ex) > S.ANGLE_BAND * u:
-        worst = max(worst, check_errors([abs(_wrap(g[n] - want[n])) for n in (0, 2)], [bounds[0], bounds[2]],
-                                        f"{seq}: the outer angles {got.tolist()} vs {[float(w) for w in want]}"))
-    return worst
+    return euler_set_judge(got.tolist(), c["seq"], dt, f.oracle(**ex), component_bounds(f, ex, dt, flushes(target)),
+                           exact_rotation(ex), S.GEO_C * u, lock_measure(ex) > S.ANGLE_BAND * u)
 
 
 def _polar(ex):
@@ -511,19 +499,21 @@ def _flat(m):
 
 
 def euler_set_judge(got, seq, dtype, want, tol, rotation, rotation_tol, outer_judged):
-    """A vectors file's euler-set rule (the accuracy law's, on rounded data): canonical ranges, the
-    rebuilt rotation within rotation_tol of ``rotation`` (geodesic), the middle angle within tol[1],
-    the outer ones (mod 2 pi) within theirs where outer_judged. The worst ratio; Violation above 1."""
+    """The Euler set rule, for the accuracy laws (exact want, bounds and rotation) and the vectors
+    files' euler-set tests (the same, rounded): canonical ranges, the rebuilt rotation within
+    rotation_tol of ``rotation`` (geodesic), the middle angle within tol[1], the outer ones (mod 2 pi)
+    within theirs where outer_judged. The worst ratio; Violation above 1."""
     _ranges(got, seq, dtype)
     rebuilt = S._to_matrix(exact_of(got), seq)
     Q = [[to_fraction(x) for x in row] for row in rotation]
-    worst = check_errors([_geodesic(rebuilt, Q)], [as_mp(rotation_tol)], f"{seq}: the rebuilt rotation", "radians")
+    worst = check_errors([_geodesic(rebuilt, Q)], [as_mp(rotation_tol)], f"{seq}: the rebuilt rotation of {got}",
+                         "radians")
     g = [as_mp(to_fraction(x)) for x in got]
     w = [as_mp(to_fraction(x)) for x in want]
     worst = max(worst, check_errors([abs(g[1] - w[1])], [as_mp(tol[1])], f"{seq}: the middle angle"))
     if outer_judged:
         worst = max(worst, check_errors([abs(_wrap(g[n] - w[n])) for n in (0, 2)], [as_mp(tol[0]), as_mp(tol[2])],
-                                        f"{seq}: the outer angles"))
+                                        f"{seq}: the outer angles {got} vs {[float(x) for x in w]}"))
     return worst
 
 
