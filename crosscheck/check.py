@@ -28,6 +28,7 @@ class TargetReport:
     conventions: str = ""
     status: str = "checked"  # checked | skipped | error
     reason: str = ""
+    kind: str = ""  # why skipped: not-installed | import-error
     results: list = field(default_factory=list)  # LawResult.to_json() dicts, plus "id"
 
     def to_json(self) -> dict:
@@ -107,6 +108,7 @@ def check_target(name: str, laws, dtypes, profile="default", seed=None, timeout=
         if "skip" in head or "error" in head:
             report.status = "skipped" if "skip" in head else "error"
             report.reason = head.get("skip") or head.get("error")
+            report.kind = head.get("kind", "")
             return report
         report.name, report.version, report.conventions = head["name"], head["version"], head["conventions"]
         ids = set(head["ids"])
@@ -164,7 +166,7 @@ def describe_target(name: str) -> dict:
         os.unlink(case_file)
     if "skip" in head or "error" in head:
         return {"name": name, "status": "skipped" if "skip" in head else "error",
-                "reason": head.get("skip") or head.get("error")}
+                "reason": head.get("skip") or head.get("error"), "kind": head.get("kind", "")}
     return dict(head, status="available")
 
 
@@ -187,12 +189,49 @@ def _ready(worker) -> bool:
     return head is not None and "name" in head
 
 
-def exit_code(reports) -> int:
-    """0 when every check holds, 1 when any is violated (a failed law, a crash, a hang)."""
-    from .cli import EXIT_OK, EXIT_VIOLATION
+def _judged(r: dict) -> bool:
+    """Whether a result judged the target: a verdict on at least one case (a crash or a hang is
+    one), not a skip."""
+    return r["status"] in ("fail", "error", "known") or (r["status"] == "pass" and r.get("examples", 0) > 0)
 
+
+def unchecked(reports, what: str = "law runs") -> list[str]:
+    """Why the gate checked nothing on some target named: one line per target that did not load
+    (not installed, installed but its import raised, its adapter failed to start) or judged
+    nothing (no law or group applied, or all of them were skipped)."""
+    from collections import Counter
+
+    out = []
+    for t in reports:
+        if t.status != "checked":
+            out.append(f"{t.name}: not checked: {t.reason}")
+        elif not any(_judged(r) for r in t.results):
+            if not t.results:
+                why = f"no {what} apply (it has none of the spec IDs selected)"
+            else:
+                said = Counter(r.get("message") or r["status"] for r in t.results)
+                why = f"all {len(t.results)} {what} skipped (" + "; ".join(
+                    f"{m}: {k}" for m, k in said.most_common(2)) + ("; ..." if len(said) > 2 else "") + ")"
+            out.append(f"{t.name}: nothing judged: {why}")
+    return out
+
+
+def exit_code(reports) -> int:
+    """The verdict of `check` and `vectors check` on the targets named:
+
+    2 when any of them was not checked: it did not load (not installed; installed, but its import
+      raised; its adapter raised while starting; its process died or hung while loading), or it
+      judged nothing (no law or group applied, e.g. an --id it lacks, or every one was skipped,
+      e.g. --dtype float32 on a float64-only library, a --tc no group has). This comes first: the
+      gate is broken and must be fixed, and a 0 or 1 would speak only for the other targets;
+    1 otherwise when any check is violated (a law or group failed, the target crashed or hung);
+    0 when every check holds (failures a known-deviations file covers hold)."""
+    from .cli import EXIT_OK, EXIT_USAGE, EXIT_VIOLATION
+
+    if unchecked(reports):
+        return EXIT_USAGE
     bad = any(r["status"] in ("fail", "error") for t in reports for r in t.results)
-    return EXIT_VIOLATION if bad or any(t.status == "error" for t in reports) else EXIT_OK
+    return EXIT_VIOLATION if bad else EXIT_OK
 
 
 def junit_xml(reports) -> str:
@@ -202,13 +241,12 @@ def junit_xml(reports) -> str:
     for t in reports:
         res = t.results
         fails = sum(r["status"] == "fail" for r in res)
-        errors = sum(r["status"] == "error" for r in res) + (t.status == "error")
-        skips = sum(r["status"] == "skip" for r in res) + (t.status == "skipped")
+        errors = sum(r["status"] == "error" for r in res) + (t.status != "checked")
+        skips = sum(r["status"] == "skip" for r in res)
         out.append(f"  <testsuite name={quoteattr(t.name)} tests=\"{max(len(res), 1)}\" failures=\"{fails}\" "
                    f"errors=\"{errors}\" skipped=\"{skips}\">")
-        if t.status != "checked":
-            tag = "skipped" if t.status == "skipped" else "error"
-            out.append(f"    <testcase classname={quoteattr(t.name)} name=\"load\"><{tag} message={quoteattr(t.reason)}/>"
+        if t.status != "checked":  # an error, not a skip: the gate exits 2 on it
+            out.append(f"    <testcase classname={quoteattr(t.name)} name=\"load\"><error message={quoteattr(t.reason)}/>"
                        "</testcase>")
         for r in res:
             name = quoteattr(f"{r['law']}[{r['dtype']}]")

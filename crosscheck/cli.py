@@ -10,6 +10,13 @@ import time
 from pathlib import Path
 
 EXIT_OK, EXIT_VIOLATION, EXIT_USAGE = 0, 1, 2
+GATE_EXITS = """exit codes:
+  0  every check holds (failures that --known lists hold)
+  1  a check is violated: a law or test group failed, the target crashed or hung
+  2  the gate is broken: a target named was not checked (not installed; installed, but its
+     import raised; its adapter failed to start) or judged no case (an --id it lacks, a --dtype
+     it does not compute in, every law or group skipped); or a usage error or a malformed input
+     file (vectors, known deviations). With several targets, 2 comes before 1."""
 
 
 def _err(msg: str) -> None:
@@ -264,7 +271,7 @@ def cmd_check(args) -> int:
     """Every applicable law on each target, each target in its own process (check.py)."""
     from cgconform.properties import DTYPES, all_laws
 
-    from .check import check_target, exit_code, junit_xml
+    from .check import check_target, junit_xml
     from .targets import UnknownTarget, builtin_names, make_target
 
     for name in args.target:  # a name no target has is a usage error, before anything runs
@@ -301,9 +308,7 @@ def cmd_check(args) -> int:
         stale += [dict(d, targetName=rep.name) for d in st]
         if note:
             _err(f"{name}: {note}")
-        if rep.status != "checked":
-            _err(f"{name}: {rep.status}: {rep.reason}")
-        elif not args.quiet:
+        if rep.status == "checked" and not args.quiet:
             n_bad = sum(r["status"] in ("fail", "error") for r in rep.results)
             _err(f"{rep.name} {rep.version}: {len(rep.results)} law runs, {n_bad} failing, {time.time() - t0:.1f}s")
     _show(reports, stale, args.known, "law runs")
@@ -314,6 +319,15 @@ def cmd_check(args) -> int:
         Path(args.json).write_text(json.dumps(data, indent=1))
     if args.junit:
         Path(args.junit).write_text(junit_xml(reports))
+    return _verdict("check", reports, "law runs")
+
+
+def _verdict(cmd, reports, what) -> int:
+    """The exit code of a gate (check.exit_code), after saying why for each target it checked nothing on."""
+    from .check import exit_code, unchecked
+
+    for why in unchecked(reports, what):
+        _err(f"cgconform {cmd}: {why}")
     return exit_code(reports)
 
 
@@ -364,13 +378,13 @@ def _docs(args):
 def _load_target(name):
     """(target, report): the target, or None and a report that says why it was skipped."""
     from .check import TargetReport
-    from .targets import make_target
+    from .targets import TargetUnavailable, make_target
     from .worker import describe
 
     try:
         t = make_target(name)
-    except ImportError as e:
-        return None, TargetReport(name, status="skipped", reason=f"not installed: {e}")
+    except TargetUnavailable as e:
+        return None, TargetReport(name, status="skipped", reason=e.reason, kind=e.kind)
     t.replay_name = name  # the failures' replay commands name the target as it was given
     d = describe(t)
     return t, TargetReport(d["name"], d["version"], d["conventions"])
@@ -398,7 +412,7 @@ def cmd_vectors_check(args) -> int:
     """Targets against the vectors, reported as `cgconform check` reports (table, JSON, JUnit, exit code)."""
     from . import known as K
     from . import vectors as V
-    from .check import exit_code, junit_xml
+    from .check import junit_xml
     from .targets import UnknownTarget
 
     folder, docs = _docs(args)
@@ -418,7 +432,6 @@ def cmd_vectors_check(args) -> int:
             return EXIT_USAGE
         reports.append(rep)
         if target is None:
-            _err(f"{name}: skipped: {rep.reason}")
             continue
         t0 = time.time()
         results = V.check(target, docs, args.dtype or V.DTYPES, set(args.tc) if args.tc else None)
@@ -439,7 +452,7 @@ def cmd_vectors_check(args) -> int:
         Path(args.json).write_text(json.dumps(data, indent=1))
     if args.junit:
         Path(args.junit).write_text(junit_xml(reports))
-    return exit_code(reports)
+    return _verdict("vectors check", reports, "groups")
 
 
 def _the_target(cmd, name):
@@ -576,7 +589,8 @@ def parser() -> argparse.ArgumentParser:
     rp.add_argument("--case", required=True, help="the case as JSON")
     rp.set_defaults(fn=cmd_replay)
 
-    ck = sub.add_parser("check", help="check targets (impl, another library's adapter, or yours) against every law")
+    ck = sub.add_parser("check", help="check targets (impl, another library's adapter, or yours) against every law",
+                        epilog=GATE_EXITS, formatter_class=argparse.RawDescriptionHelpFormatter)
     ck.add_argument("--target", action="append", required=True,
                     help="impl-numpy | impl-jax | impl-torch | a built-in adapter | module.path:Adapter (repeatable)")
     ck.add_argument("--profile", choices=["quick", "default", "thorough"], default="default")
@@ -597,7 +611,8 @@ def parser() -> argparse.ArgumentParser:
     ve.add_argument("--id", action="append", help="only this ID (repeatable)")
     ve.add_argument("--quiet", action="store_true")
     ve.set_defaults(fn=cmd_vectors_export)
-    vc = vsub.add_parser("check", help="check targets against the vectors (exit codes and JSON as `check`)")
+    vc = vsub.add_parser("check", help="check targets against the vectors (exit codes and JSON as `check`)",
+                         epilog=GATE_EXITS, formatter_class=argparse.RawDescriptionHelpFormatter)
     vc.add_argument("--target", action="append", required=True, help="as for `check` (repeatable)")
     vc.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
     vc.add_argument("--id", action="append", help="only this ID (repeatable)")

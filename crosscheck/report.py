@@ -67,7 +67,7 @@ def summary_table(results, targets, merge=False, list_failures=True) -> str:
                 lines.append(f"    replay: {r.replay}")
     else:
         n = sum(r.status == "pass" for r in results)
-        lines += ["", f"all {n} law runs pass"]
+        lines += ["", f"all {n} law runs pass" if n else "nothing judged: every law run skipped"]
     return "\n".join(lines)
 
 

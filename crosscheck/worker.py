@@ -2,7 +2,8 @@
 crash or a hang). Protocol, one JSON object per line:
 
 - first, it writes the target's header ({"name", "version", "conventions", "ids"}, or
-  {"skip": reason} when its library is not installed, {"error": ...} when it cannot be built);
+  {"skip": reason, "kind": "not-installed" | "import-error"} when its library is not installed
+  or is installed but its import raised, {"error": ...} when it cannot be built);
 - then, for each request {"law", "dtype"} read from stdin, it writes the LawResult as JSON.
 
 Lines it writes start with MARK, so that whatever a library prints on stdout is ignored. Before
@@ -78,20 +79,21 @@ def main(argv=None) -> int:
 
     from cgconform.properties import get_law, run_law
 
-    from .targets import UnknownTarget, make_target
+    from .targets import TargetUnavailable, UnknownTarget, make_target
 
     try:
         target = make_target(args.target)
-    except ImportError as e:
-        _send({"skip": f"not installed: {e}"})
+        head = describe(target)
+    except TargetUnavailable as e:
+        _send({"skip": e.reason, "kind": e.kind})
         return 0
     except UnknownTarget as e:
         _send({"error": str(e.args[0])})
         return 0
-    except Exception as e:  # the adapter's own constructor failed
+    except Exception as e:  # the adapter's own constructor (or its ops) failed
         _send({"error": f"{type(e).__name__}: {e}"})
         return 0
-    _send(describe(target))
+    _send(head)
     traced = Traced(target, args.case_file, args.target)
     for line in sys.stdin:
         req = json.loads(line)

@@ -5,12 +5,16 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
+import pytest
+
+from .targets.unloadable import fake_site
+
 REPO = __file__.rsplit("/tests/", 1)[0]
 
 
-def check(*args, timeout=600):
+def check(*args, timeout=600, env=None):
     return subprocess.run([sys.executable, "-m", "cgconform.crosscheck.cli", "check", *args], capture_output=True,
-                          text=True, cwd=REPO, timeout=timeout)
+                          text=True, cwd=REPO, timeout=timeout, env=env)
 
 
 def test_impl_passes_with_json_and_junit(tmp_path):
@@ -73,9 +77,62 @@ def test_unknown_target_is_a_usage_error():
 
 
 def test_unloadable_targets_are_reported(tmp_path):
+    """An adapter that raises while it starts is not checked: the gate is broken (exit 2), though the
+    other target passes."""
     r = check("--target", "tests.targets:broken_factory", "--target", "impl-numpy", "--id", "euclid.dot",
               "--profile", "quick", "--json", str(tmp_path / "r.json"))
     data = json.loads((tmp_path / "r.json").read_text())["targets"]
     assert data[0]["status"] == "error" and "cannot start" in data[0]["reason"]
-    assert data[1]["status"] == "checked"
-    assert r.returncode == 1
+    assert data[1]["status"] == "checked" and all(x["status"] == "pass" for x in data[1]["results"])
+    assert r.returncode == 2 and "not checked" in r.stderr and "cannot start" in r.stderr, r.stderr
+
+
+def test_installed_library_whose_import_raises_exits_2_and_says_so(tmp_path):
+    """fakelib is installed (its distribution is there) but its import raises: exit 2 with the last
+    line of the exception and the version, never "not installed", never exit 0. The same adapter
+    without fakelib on the path is "not installed"."""
+    sel = ["--target", "tests.targets.unloadable:FakeLib", "--id", "euclid.norm", "--profile", "quick"]
+    r = check(*sel, "--json", str(tmp_path / "r.json"), "--junit", str(tmp_path / "r.xml"), env=fake_site(tmp_path))
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert "installed, but its import raised: ImportError: No module named 'numpy.lib.arraysetops' (fakelib 1.0)" \
+        in r.stderr and "not installed" not in r.stderr, r.stderr
+    (t,) = json.loads((tmp_path / "r.json").read_text())["targets"]
+    assert (t["status"], t["kind"]) == ("skipped", "import-error")
+    (case,) = ET.parse(tmp_path / "r.xml").getroot().iter("testcase")
+    assert case.get("name") == "load" and case.find("error") is not None  # an error in CI's view, not a skip
+
+    r = check(*sel, "--json", str(tmp_path / "r.json"))  # fakelib not on the path
+    assert r.returncode == 2 and "not checked: not installed: 'fakelib'" in r.stderr, r.stderr
+    (t,) = json.loads((tmp_path / "r.json").read_text())["targets"]
+    assert t["kind"] == "not-installed"
+
+
+@pytest.mark.parametrize("target, kind, said", [
+    ("tests.targets.unloadable:Absent", "not-installed", "not installed: 'no-such-library-cgconform'"),
+    ("tests.targets.missing:NotInstalled", "not-installed", "not installed: 'no_such_library_cgconform'"),
+    # the user's module imports fakedep, which is installed and imports a module that is not
+    ("tests.targets.fakedep_user:UsesFakedep", "import-error",
+     "installed, but its import raised: ModuleNotFoundError: No module named 'no_such_dependency_cgconform'"),
+])
+def test_a_target_that_cannot_load_exits_2_with_why(tmp_path, target, kind, said):
+    r = check("--target", target, "--target", "tests.targets:UserNorm", "--id", "euclid.norm", "--profile", "quick",
+              "--json", str(tmp_path / "r.json"), env=fake_site(tmp_path))
+    # UserNorm fails (exit 1 alone); the target that did not load makes the gate broken, which comes first
+    assert r.returncode == 2, r.stdout + r.stderr
+    assert said in r.stderr, r.stderr
+    assert ("not installed" in r.stderr) == (kind == "not-installed"), r.stderr
+    first, other = json.loads((tmp_path / "r.json").read_text())["targets"]
+    assert (first["status"], first["kind"]) == ("skipped", kind)
+    assert any(x["status"] == "fail" for x in other["results"])
+
+
+def test_a_check_that_judges_nothing_exits_2():
+    """An --id the target lacks (no law applies), and a dtype the library does not compute in (every
+    law skipped): nothing was judged, exit 2 with why; the same target judging something passes."""
+    r = check("--target", "tests.targets:UserNorm", "--id", "euclid.dot", "--profile", "quick")
+    assert r.returncode == 2 and "user-norm: nothing judged: no law runs apply" in r.stderr, r.stderr
+    sel = ["--target", "scipy", "--id", "rotation.x", "--profile", "quick"]
+    r = check(*sel, "--dtype", "float32")
+    assert r.returncode == 2 and "scipy: nothing judged: all" in r.stderr and "float64 only" in r.stderr, r.stderr
+    r = check(*sel, "--dtype", "float64")
+    assert r.returncode in (0, 1) and "nothing judged" not in r.stderr, r.stderr

@@ -6,8 +6,9 @@ import sys
 import pytest
 
 
-def cg(*args, check=True):
-    r = subprocess.run([sys.executable, "-m", "cgconform.crosscheck.cli", *args], capture_output=True, text=True)
+def cg(*args, check=True, env=None):
+    r = subprocess.run([sys.executable, "-m", "cgconform.crosscheck.cli", *args], capture_output=True, text=True,
+                       env=env)
     if check and r.returncode != 0:
         raise AssertionError(f"exit {r.returncode}\n{r.stdout}\n{r.stderr}")
     return r
@@ -68,14 +69,20 @@ def test_usage_error_exits_2():
 
 
 def test_missing_library_is_skipped_with_a_reason(tmp_path):
-    """A target whose library is not installed is skipped with the reason, never a crash: the run
-    goes on with the others and the report says why."""
-    r = cg("run", "--profile", "quick", "--target", "tests.targets.missing:NotInstalled", "--backend", "numpy",
-           "--id", "euclid.dot", "--report", str(tmp_path))
+    """A target whose library is not installed, or is installed but raises on import, is skipped
+    with the reason, never a crash: the run is a survey, it goes on with the others (exit 0 here)
+    and the report says why. (`check` of either exits 2: tests/test_check.py.)"""
+    from .targets.unloadable import fake_site
+
+    r = cg("run", "--profile", "quick", "--target", "tests.targets.missing:NotInstalled", "--target",
+           "tests.targets.unloadable:FakeLib", "--backend", "numpy", "--id", "euclid.dot", "--report", str(tmp_path),
+           env=fake_site(tmp_path))
     assert "skipped: not installed" in r.stderr and "no_such_library_cgconform" in r.stderr
+    assert "skipped: installed, but its import raised: ImportError: No module named 'numpy.lib.arraysetops'" in r.stderr
     data = json.loads((tmp_path / "run.json").read_text())
-    status = {t["name"]: t["status"] for t in data["targets"]}
-    assert status["impl-numpy"] == "checked" and list(status.values()).count("skipped") == 1
+    status = {t["name"]: (t["status"], t["kind"]) for t in data["targets"]}
+    assert status["impl-numpy"] == ("checked", "")
+    assert sorted(status.values())[1:] == [("skipped", "import-error"), ("skipped", "not-installed")]
 
 
 def test_bench_reports_ratios_for_every_conversion(tmp_path):

@@ -6,15 +6,14 @@ converts to the spec's canonical ones at its edge, inside each op: nothing in im
 knows about any library. Each op takes the spec's inputs as numpy arrays (keyword arguments
 named as in ``cgconform spec show ID``; batch dimensions first) and returns a numpy array.
 
-The base class finds the library (an ImportError when it is not installed: the run skips the
-target with that reason) and its version, and offers the edge helpers every adapter needs:
+The base class finds the library (a TargetUnavailable, an ImportError, when it is not installed
+or its import raises: `run` skips the target with that reason, `check` exits 2) and its version, and offers the edge helpers every adapter needs:
 quaternion reordering, per-item loops for libraries that take one rotation at a time, name
 look-ups across library versions, dtype handling. ``TensorAdapter`` is for autodiff libraries
 (torch, jax): ops written once on tensors give both the numpy ops and the vector-Jacobian
 products the gradient laws use."""
 from __future__ import annotations
 
-import importlib
 import importlib.metadata
 from typing import Callable
 
@@ -38,7 +37,10 @@ class Adapter(Target):
     documented: dict = {}
 
     def __init__(self):
-        self.module = importlib.import_module(self.library)  # ImportError: skipped, with the reason
+        from cgconform.crosscheck.targets import import_library
+
+        # TargetUnavailable: not installed, or installed but its import raised (with the reason)
+        self.module = import_library(self.library, self.distribution)
         self.version = self.library_version()
 
     def library_version(self) -> str:
@@ -207,7 +209,12 @@ class TensorAdapter(Adapter):
     backend = "torch"
 
     def __init__(self):
-        backend_module(self.backend)
+        from cgconform.crosscheck.targets import unavailable
+
+        try:
+            backend_module(self.backend)
+        except Exception as e:  # noqa: BLE001 - kornia without torch: kornia is installed, its import fails
+            raise unavailable(e, self.library, self.distribution) from e
         super().__init__()
 
     def tensor_ops(self) -> dict[str, Callable]:
