@@ -95,75 +95,170 @@ def _error(law, dtype, target, message, case):
             "message": message + (f" (last call: {case['id']})" if case else ""), "replay": replay}
 
 
-def check_target(name: str, laws, dtypes, profile="default", seed=None, timeout=None, progress=None) -> TargetReport:
-    """Run every law of ``laws`` that the target implements, for each dtype, in a child process."""
-    timeout = timeout or DEFAULT_TIMEOUT * (10 if profile == "thorough" else 1)
-    report = TargetReport(name)
-    fd, case_file = tempfile.mkstemp(prefix="cgconform-case-", suffix=".json")
-    os.close(fd)
-    worker = None
-    try:
-        worker = _Worker(name, profile, seed, case_file)
-        head = _header(worker)
-        if "skip" in head or "error" in head:
-            report.status = "skipped" if "skip" in head else "error"
-            report.reason = head.get("skip") or head.get("error")
-            report.kind = head.get("kind", "")
-            return report
-        report.name, report.version, report.conventions = head["name"], head["version"], head["conventions"]
-        ids = set(head["ids"])
-        todo = [(law, d) for law in laws if set(law.ids) <= ids for d in dtypes if d in law.dtypes]
-        for i, (law, dtype) in enumerate(todo):
-            if progress:
-                progress(i, len(todo), law.name, dtype)
-            if worker is None:
-                worker = _Worker(name, profile, seed, case_file)
-                if not _ready(worker):
-                    report.results.append(_error(law, dtype, name, "the target process could not be restarted", None))
-                    worker.stop(kill=True)
-                    worker = None
-                    continue
-            open(case_file, "w").close()
-            t0 = time.time()
-            msg = None
-            if worker.send({"law": law.name, "dtype": dtype}):
-                try:
-                    msg = worker.receive(timeout)
-                except TimeoutError:
-                    worker.stop(kill=True)
-                    report.results.append(_error(law, dtype, name, f"timed out after {timeout:.0f} s",
-                                                 _last_case(case_file)))
-                    worker = None
-                    continue
-            if msg is None:
-                code = worker.proc.wait()
-                report.results.append(_error(law, dtype, name, f"the target process died (exit {code}) after "
-                                             f"{time.time() - t0:.1f} s", _last_case(case_file)))
-                worker = None
-                continue
-            msg["id"] = law.primary
-            report.results.append(msg)
-        return report
-    finally:
-        if worker is not None:
-            worker.stop()
+class _Session:
+    """A target's worker process for one run: asked one request at a time, and started anew after
+    it died or hung (the case file then says what the target was last called on)."""
+
+    def __init__(self, name: str, profile: str, seed, timeout: float):
+        self.name, self.profile, self.seed, self.timeout = name, profile, seed, timeout
+        fd, self.case_file = tempfile.mkstemp(prefix="cgconform-case-", suffix=".json")
+        os.close(fd)
+        self.worker = _Worker(name, profile, seed, self.case_file)
+        self.head = _header(self.worker)
+        if "name" not in self.head:
+            self.worker.stop(kill=True)
+            self.worker = None
+
+    def report(self) -> TargetReport:
+        """The target's report from its header: checked (results to come), skipped or error."""
+        h = self.head
+        if "name" in h:
+            return TargetReport(h["name"], h["version"], h["conventions"])
+        return TargetReport(self.name, status="skipped" if "skip" in h else "error", reason=h.get("skip") or h.get("error"),
+                            kind=h.get("kind", ""))
+
+    def ask(self, request: dict):
+        """(answer, None), or (None, incident) when the process died, hung, or could not be
+        restarted: {"message", "case" (the last call's, or None), "hung"}."""
+        if self.worker is None:
+            self.worker = _Worker(self.name, self.profile, self.seed, self.case_file)
+            if not _ready(self.worker):
+                self.worker.stop(kill=True)
+                self.worker = None
+                return None, {"message": "the target process could not be restarted", "case": None, "hung": False}
+        open(self.case_file, "w").close()
+        t0 = time.time()
+        msg = None
+        if self.worker.send(request):
+            try:
+                msg = self.worker.receive(self.timeout)
+            except TimeoutError:
+                self.worker.stop(kill=True)
+                self.worker = None
+                return None, {"message": f"timed out after {self.timeout:.0f} s", "case": _last_case(self.case_file),
+                              "hung": True}
+        if msg is None:
+            code = self.worker.proc.wait()
+            self.worker = None
+            return None, {"message": f"the target process died (exit {code}) after {time.time() - t0:.1f} s",
+                          "case": _last_case(self.case_file), "hung": False}
+        return msg, None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        if self.worker is not None:
+            self.worker.stop()
         try:
-            os.unlink(case_file)
+            os.unlink(self.case_file)
         except OSError:
             pass
 
 
+def check_target(name: str, laws, dtypes, profile="default", seed=None, timeout=None, progress=None) -> TargetReport:
+    """Run every law of ``laws`` that the target implements, for each dtype, in a child process."""
+    timeout = timeout or DEFAULT_TIMEOUT * (10 if profile == "thorough" else 1)
+    with _Session(name, profile, seed, timeout) as session:
+        report = session.report()
+        if report.status != "checked":
+            return report
+        ids = set(session.head["ids"])
+        todo = [(law, d) for law in laws if set(law.ids) <= ids for d in dtypes if d in law.dtypes]
+        for i, (law, dtype) in enumerate(todo):
+            if progress:
+                progress(i, len(todo), law.name, dtype)
+            msg, incident = session.ask({"law": law.name, "dtype": dtype})
+            if incident:
+                report.results.append(_error(law, dtype, name, incident["message"], incident["case"]))
+                continue
+            msg["id"] = law.primary
+            report.results.append(msg)
+        return report
+
+
+MAX_INCIDENTS = 3  # crashes or hangs in one vectors group before its other tests are given up
+
+
+def check_vectors(name: str, docs, dtypes, tc=None, timeout=None, outcomes=None, progress=None) -> TargetReport:
+    """Every test group of ``docs`` in ``dtypes`` on the target, in a child process (as
+    check_target): results as vectors.check's, plus "id". ``tc``: only these tcIds; ``outcomes``
+    (a dict) collects each test's Outcome by (spec ID, tcId), for `record` and `diff`.
+
+    A crash or a hang is an error of its group naming the tcId it happened on; the group's other
+    tests are then run in a new process, until MAX_INCIDENTS in the group (a hang costs the whole
+    timeout), after which the rest of the group is not run (recorded as not-checked)."""
+    from . import vectors as V
+
+    with _Session(name, "quick", None, timeout or DEFAULT_TIMEOUT) as session:
+        report = session.report()
+        if report.status != "checked":
+            return report
+        ids, own_dtypes = set(session.head["ids"]), tuple(session.head["dtypes"])
+        todo = [(doc["specId"], g) for doc in docs for g in doc["testGroups"] if g["dtype"] in dtypes]
+        for i, (fid, g) in enumerate(todo):
+            if progress:
+                progress(i, len(todo), g["law"], g["dtype"])
+            why = V.skip_reason(report.name, fid in ids, own_dtypes, fid, g["dtype"])
+            res = (V.skipped_group(report.name, fid, g, why, tc, outcomes).to_json() if why else
+                   _group(session, report.name, fid, g, tc, outcomes))
+            report.results.append(dict(res, id=fid))
+        return report
+
+
+def _group(session, target_name, fid, g, tc, outcomes) -> dict:
+    """One group in the session's worker, the run going on after a crash or a hang (check_vectors)."""
+    import math
+
+    from cgconform.properties import LawResult
+
+    from . import vectors as V
+
+    todo = [t["tcId"] for t in g["tests"] if tc is None or t["tcId"] in tc]
+    incidents, msg = [], None
+    while True:
+        msg, incident = session.ask({"vectors": {"specId": fid, "group": g}, "tc": todo, "outcomes": outcomes is not None})
+        if incident is None:
+            break
+        at = (incident["case"] or {}).get("tcId")
+        incidents.append((at, incident))
+        todo = [t for t in todo if t != at]  # the tests before it are asked again: the dead process's answers are lost
+        if at is None or len(incidents) >= MAX_INCIDENTS or not todo:
+            break
+    not_run = todo if incident is not None else []
+    if outcomes is not None:
+        for tc_, status, ratio, answer, message in (msg or {}).pop("outcomes", []):
+            outcomes[(fid, tc_)] = (g["law"], g["dtype"], V.Outcome(status, ratio, answer, message))
+        for at, inc in incidents:
+            if at is not None:
+                outcomes[(fid, at)] = (g["law"], g["dtype"], V.Outcome("fail", math.inf, inc["message"], inc["message"]))
+        for t in not_run:
+            outcomes[(fid, t)] = (g["law"], g["dtype"], V.Outcome("not-checked", message="not run: the target "
+                                                                  f"crashed or hung {len(incidents)} times in this group"))
+    if not incidents:
+        return msg
+    # an error: the incidents first (each with its tcId), then what the other tests found
+    where = f"{g['law']} [{g['dtype']}]"  # the law's name starts with the spec ID
+    said = "; ".join(f"tcId {at}: {inc['message']}" if at is not None else f"{inc['message']} (no test reached)"
+                     for at, inc in incidents)
+    res = msg or LawResult(g["law"], (fid,), target_name, g["dtype"], "error").to_json()
+    crashed = [at for at, _ in incidents if at is not None]
+    rest = f"; {len(not_run)} other tests not run" if not_run else ""
+    if msg and msg["status"] != "skip":
+        rest += f"; the other tests: {msg['status']}" + (f" ({msg['message']})" if msg.get("message") else "")
+    first = crashed[0] if crashed else None
+    test = next((t for t in g["tests"] if t["tcId"] == first), None)
+    res.update(status="error", message=f"{where}: {said}{rest}", failing=sorted(set(res.get("failing", [])) | set(crashed)),
+               counterexample={"tcId": first, "inputs": test["inputs"]} if test else None,
+               replay=V.replay_command(session.name, fid, first) if test else "")
+    return res
+
+
 def describe_target(name: str) -> dict:
     """The target's header (name, version, conventions, ids, dtypes, autodiff), from a worker
-    process of its own; or {"name", "status": "skipped" | "error", "reason"}."""
-    fd, case_file = tempfile.mkstemp(prefix="cgconform-case-", suffix=".json")
-    os.close(fd)
-    worker = _Worker(name, "quick", None, case_file)
-    try:
-        head = _header(worker)
-    finally:
-        worker.stop(kill="name" not in head)
-        os.unlink(case_file)
+    process of its own; or {"name", "status": "skipped" | "error", "reason", "kind"}."""
+    with _Session(name, "quick", None, DEFAULT_TIMEOUT) as session:
+        head = session.head
     if "skip" in head or "error" in head:
         return {"name": name, "status": "skipped" if "skip" in head else "error",
                 "reason": head.get("skip") or head.get("error"), "kind": head.get("kind", "")}

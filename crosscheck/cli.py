@@ -272,18 +272,9 @@ def cmd_check(args) -> int:
     from cgconform.properties import DTYPES, all_laws
 
     from .check import check_target, junit_xml
-    from .targets import UnknownTarget, builtin_names, make_target
 
-    for name in args.target:  # a name no target has is a usage error, before anything runs
-        if name in builtin_names():
-            continue  # known; whether it loads is the worker's to report (in its own process)
-        try:
-            make_target(name)
-        except UnknownTarget as e:
-            _err(f"cgconform check: {e.args[0]}")
-            return EXIT_USAGE
-        except Exception:  # noqa: BLE001 - not installed, or crashing while it loads: the worker reports it
-            pass
+    if not _names_known("check", args.target):
+        return EXIT_USAGE
     from . import known as K
 
     try:
@@ -295,14 +286,9 @@ def cmd_check(args) -> int:
     reports, stale = [], []
     for name in args.target:
         t0 = time.time()
-
-        def progress(i, n, law, dtype, name=name):
-            if not args.quiet and sys.stderr.isatty():
-                print(f"\r{name}: {i + 1}/{n} {law} {dtype}"[:110].ljust(110), end="", file=sys.stderr, flush=True)
-
-        rep = check_target(name, laws, args.dtype or DTYPES, args.profile, args.seed, args.timeout, progress)
-        if not args.quiet and sys.stderr.isatty():
-            print("\r" + " " * 110 + "\r", end="", file=sys.stderr)
+        rep = check_target(name, laws, args.dtype or DTYPES, args.profile, args.seed, args.timeout,
+                           _progress(args, name))
+        _progress_done(args)
         reports.append(rep)
         st, note = K.apply(rep.results, known, (name, rep.name), vectors=False)
         stale += [dict(d, targetName=rep.name) for d in st]
@@ -320,6 +306,23 @@ def cmd_check(args) -> int:
     if args.junit:
         Path(args.junit).write_text(junit_xml(reports))
     return _verdict("check", reports, "law runs")
+
+
+def _names_known(cmd, names) -> bool:
+    """False, after saying so, when a name is no target's: a usage error, before anything runs."""
+    from .targets import UnknownTarget, builtin_names, make_target
+
+    for name in names:
+        if name in builtin_names():
+            continue  # known; whether it loads is the worker's to report (in its own process)
+        try:
+            make_target(name)
+        except UnknownTarget as e:
+            _err(f"cgconform {cmd}: {e.args[0]}")
+            return False
+        except Exception:  # noqa: BLE001 - not installed, or crashing while it loads: the worker reports it
+            pass
+    return True
 
 
 def _verdict(cmd, reports, what) -> int:
@@ -375,21 +378,6 @@ def _docs(args):
     return folder, docs
 
 
-def _load_target(name):
-    """(target, report): the target, or None and a report that says why it was skipped."""
-    from .check import TargetReport
-    from .targets import TargetUnavailable, make_target
-    from .worker import describe
-
-    try:
-        t = make_target(name)
-    except TargetUnavailable as e:
-        return None, TargetReport(name, status="skipped", reason=e.reason, kind=e.kind)
-    t.replay_name = name  # the failures' replay commands name the target as it was given
-    d = describe(t)
-    return t, TargetReport(d["name"], d["version"], d["conventions"])
-
-
 def cmd_vectors_export(args) -> int:
     from . import vectors as V
 
@@ -408,12 +396,25 @@ def cmd_vectors_export(args) -> int:
     return EXIT_OK
 
 
+def _progress(args, name):
+    def progress(i, n, law, dtype):
+        if not getattr(args, "quiet", False) and sys.stderr.isatty():
+            print(f"\r{name}: {i + 1}/{n} {law} {dtype}"[:110].ljust(110), end="", file=sys.stderr, flush=True)
+
+    return progress
+
+
+def _progress_done(args):
+    if not getattr(args, "quiet", False) and sys.stderr.isatty():
+        print("\r" + " " * 110 + "\r", end="", file=sys.stderr)
+
+
 def cmd_vectors_check(args) -> int:
-    """Targets against the vectors, reported as `cgconform check` reports (table, JSON, JUnit, exit code)."""
+    """Targets against the vectors, each in its own process (check.check_vectors), reported as
+    `cgconform check` reports (table, JSON, JUnit, exit code)."""
     from . import known as K
     from . import vectors as V
-    from .check import junit_xml
-    from .targets import UnknownTarget
+    from .check import check_vectors, junit_xml
 
     folder, docs = _docs(args)
     if not docs:
@@ -423,19 +424,17 @@ def cmd_vectors_check(args) -> int:
     except K.KnownFileError as e:
         _err(f"cgconform vectors check: {e}")
         return EXIT_USAGE
+    if not _names_known("vectors check", args.target):
+        return EXIT_USAGE
     reports, stale = [], []
     for name in args.target:
-        try:
-            target, rep = _load_target(name)
-        except UnknownTarget as e:
-            _err(f"cgconform vectors check: {e.args[0]}")
-            return EXIT_USAGE
-        reports.append(rep)
-        if target is None:
-            continue
         t0 = time.time()
-        results = V.check(target, docs, args.dtype or V.DTYPES, set(args.tc) if args.tc else None)
-        rep.results = [dict(r.to_json(), id=r.ids[0]) for r in results]
+        rep = check_vectors(name, docs, args.dtype or V.DTYPES, set(args.tc) if args.tc else None, args.timeout,
+                            progress=_progress(args, name))
+        _progress_done(args)
+        reports.append(rep)
+        if rep.status != "checked":
+            continue
         st, note = K.apply(rep.results, known, (name, rep.name), vectors=True)
         stale += [dict(d, targetName=rep.name) for d in st]
         if note:
@@ -455,30 +454,30 @@ def cmd_vectors_check(args) -> int:
     return _verdict("vectors check", reports, "groups")
 
 
-def _the_target(cmd, name):
-    """(target, report) for a command that needs the one target; (None, report) after saying why not."""
-    from .targets import UnknownTarget
+def _recorded(cmd, args, docs):
+    """(report, record) of the target on every test of ``docs``, in its own process (the path
+    `vectors check` takes); (report, None) after saying why when it did not load or judged nothing."""
+    from . import vectors as V
+    from .check import check_vectors, unchecked
 
-    try:
-        target, rep = _load_target(name)
-    except UnknownTarget as e:
-        _err(f"cgconform {cmd}: {e.args[0]}")
-        return None, None
-    if target is None:
-        _err(f"cgconform {cmd}: {name}: {rep.reason}")
-    return target, rep
+    outcomes: dict = {}
+    rep = check_vectors(args.target, docs, V.DTYPES, None, args.timeout, outcomes, _progress(args, args.target))
+    _progress_done(args)
+    problems = unchecked([rep], "groups")
+    for why in problems:
+        _err(f"cgconform {cmd}: {why}")
+    return rep, None if problems else V.record_of(rep.name, rep.version, docs, outcomes)
 
 
 def cmd_record(args) -> int:
-    from . import vectors as V
-
     folder, docs = _docs(args)
     if not docs:
         return EXIT_USAGE
-    target, rep = _the_target("record", args.target)
-    if target is None:
+    if not _names_known("record", [args.target]):
         return EXIT_USAGE
-    rec = V.record(target, docs)
+    rep, rec = _recorded("record", args, docs)
+    if rec is None:
+        return EXIT_USAGE
     Path(args.out).write_text(json.dumps(rec, indent=0, allow_nan=False) + "\n")
     counts = {}
     for c in rec["cases"].values():
@@ -503,10 +502,12 @@ def cmd_diff(args) -> int:
     folder, docs = _docs(args)
     if not docs:
         return EXIT_USAGE
-    target, rep = _the_target("diff", args.target)
-    if target is None:
+    if not _names_known("diff", [args.target]):
         return EXIT_USAGE
-    d = V.diff(before, V.record(target, docs), args.factor)
+    rep, after = _recorded("diff", args, docs)
+    if after is None:
+        return EXIT_USAGE
+    d = V.diff(before, after, args.factor)
     print(f"{before.get('target')} {d['versions']['before']} (recorded) -> {rep.name} {d['versions']['after']} (now)")
     labels = {"newlyFailing": "newly failing", "noLongerRun": "no longer run (unsupported now)",
               "errorGrew": f"error grown more than {args.factor:g}x", "newlyPassing": "newly passing",
@@ -618,6 +619,8 @@ def parser() -> argparse.ArgumentParser:
     vc.add_argument("--id", action="append", help="only this ID (repeatable)")
     vc.add_argument("--tc", action="append", type=int, help="only this tcId (repeatable; with --id)")
     vc.add_argument("--dtype", action="append", choices=["float32", "float64"])
+    vc.add_argument("--timeout", type=float, default=None,
+                    help="seconds per test group before the target counts as hung (default 300)")
     vc.add_argument("--known", help="a known-deviations file: the failures it lists do not fail the run")
     vc.add_argument("--json", help="write the results to this file")
     vc.add_argument("--junit", help="write JUnit XML to this file")
@@ -629,6 +632,7 @@ def parser() -> argparse.ArgumentParser:
     rc.add_argument("--out", required=True)
     rc.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
     rc.add_argument("--id", action="append", help="only this ID (repeatable)")
+    rc.add_argument("--timeout", type=float, default=None, help="seconds per test group (as for `vectors check`)")
     rc.set_defaults(fn=cmd_record)
     df = sub.add_parser("diff", help="what changed since a record: exit 1 on a regression")
     df.add_argument("record")
@@ -639,6 +643,7 @@ def parser() -> argparse.ArgumentParser:
                     help="an error (in units of the tolerance, at least 0.01) grown by more than this is a regression")
     df.add_argument("--show", type=int, default=10, help="rows listed per kind of change")
     df.add_argument("--json", help="write the changes to this file")
+    df.add_argument("--timeout", type=float, default=None, help="seconds per test group (as for `vectors check`)")
     df.set_defaults(fn=cmd_diff)
 
     tg = sub.add_parser("targets", help="what can be checked: backends, versions")

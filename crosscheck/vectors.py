@@ -853,67 +853,97 @@ def _rejection(formula, test, target, e) -> str | None:
     return None if own_rejection(formula, target, test.get("argument", ""), e) else "not a rejection of the input (a crash)"
 
 
-def check(target, docs, dtypes=DTYPES, tc=None, outcomes=None):
-    """Every test group of ``docs`` on the target: one LawResult per group (named after the law the
-    cases come from, as `cgconform check` names its results), with the failing tcIds. ``outcomes``
-    (a dict) collects each test's Outcome by (spec ID, tcId), for `record` and `diff`."""
+def skip_reason(target_name: str, supported: bool, target_dtypes, fid: str, dtype: str) -> str:
+    """Why a test group is not run on a target ("" when it is): it lacks the ID, or does not
+    compute in the group's dtype."""
+    if not supported:
+        return f"target lacks {fid}"
+    if dtype not in target_dtypes:
+        return f"{target_name} computes in {', '.join(target_dtypes)} only"
+    return ""
+
+
+def skipped_group(target_name: str, fid: str, group: dict, why: str, tc=None, outcomes=None):
+    """The result of a group not run (``why``); its tests are recorded as unsupported in
+    ``outcomes``, so that `diff` sees a dropped function."""
+    from cgconform.properties import LawResult
+
+    res = LawResult(group["law"], (fid,), target_name, group["dtype"], "skip", message=why)
+    res.failing = []
+    if outcomes is not None:
+        for test in group["tests"]:
+            if tc is None or test["tcId"] in tc:
+                outcomes[(fid, test["tcId"])] = (group["law"], group["dtype"], Outcome("unsupported", message=why))
+    return res
+
+
+def check_group(target, formula, group, tc=None, outcomes=None, before=None):
+    """One test group on the target (which has the ID and computes in the dtype): a LawResult named
+    after the group's law, with the failing tcIds. ``tc``: only these tcIds (None: all);
+    ``outcomes`` (a dict) collects each test's Outcome by (spec ID, tcId); ``before(tcId)`` is
+    called before each test (the worker records it, for a crash)."""
     from cgconform.properties import LawResult
     from cgconform.properties.law import Measured
+
+    res = LawResult(group["law"], (formula.id,), target.name, group["dtype"], "pass")
+    failing, worst, first, counts = [], None, None, {}
+    for test in group["tests"]:
+        if tc is not None and test["tcId"] not in tc:
+            continue
+        if before is not None:
+            before(test["tcId"])
+        o = run_test(target, formula, test, group["dtype"])
+        if outcomes is not None:
+            outcomes[(formula.id, test["tcId"])] = (group["law"], group["dtype"], o)
+        counts[o.status] = counts.get(o.status, 0) + 1
+        if isinstance(o.answer, str) and o.answer.startswith("raises"):
+            counts[o.answer] = counts.get(o.answer, 0) + 1
+        if o.status == "fail":
+            failing.append(test["tcId"])
+            first = first or (test, o)
+        if o.ratio is not None and o.status in ("pass", "fail"):
+            worst = o.ratio if worst is None or o.ratio > worst else worst
+    res.examples = counts.get("pass", 0) + counts.get("fail", 0)
+    res.worst = worst if worst is None or isinstance(worst, Measured) else Measured(float(worst))
+    res.behaviour = ", ".join(f"{k} ({v})" for k, v in sorted(counts.items()) if k.startswith("raises"))
+    if first:
+        test, o = first
+        res.status = "fail"
+        res.message = f"{len(failing)} of {res.examples} tests fail; first, tcId {test['tcId']}: {o.message}"
+        res.counterexample = {"tcId": test["tcId"], "inputs": test["inputs"]}
+        res.replay = replay_command(getattr(target, "replay_name", target.name), formula.id, test["tcId"])
+        doc_url = (getattr(target, "documented", None) or {}).get(group["law"])
+        if doc_url:
+            res.documented = doc_url
+    elif res.examples == 0:
+        res.status = "skip"
+        res.message = ("no test run: " + ", ".join(f"{v} {k}" for k, v in counts.items())) if counts else \
+            "no test selected"
+    res.failing = failing
+    return res
+
+
+def replay_command(target_name: str, fid: str, tc: int) -> str:
+    return f"cgconform vectors check --target {target_name} --id {fid} --tc {tc}"
+
+
+def check(target, docs, dtypes=DTYPES, tc=None, outcomes=None):
+    """Every test group of ``docs`` on the target, in this process: one LawResult per group (named
+    after the law the cases come from, as `cgconform check` names its results), with the failing
+    tcIds. ``outcomes`` (a dict) collects each test's Outcome by (spec ID, tcId), for `record` and
+    `diff`. (The commands run the same groups in a worker process: check.check_vectors.)"""
     from cgconform.spec import get
 
     results = []
-    documented = getattr(target, "documented", None) or {}
     for doc in docs:
         formula = get(doc["specId"])
         for g in doc["testGroups"]:
             if g["dtype"] not in dtypes:
                 continue
-            res = LawResult(g["law"], (formula.id,), target.name, g["dtype"], "pass")
-            res.failing = []  # the failing tcIds (known-deviations files may list them)
-            skip = (f"target lacks {formula.id}" if not target.supports(formula.id) else
-                    f"{target.name} computes in {', '.join(target.dtypes)} only"
-                    if g["dtype"] not in getattr(target, "dtypes", DTYPES) else "")
-            if skip:
-                res.status, res.message = "skip", skip
-                results.append(res)
-                for test in g["tests"]:  # recorded, so that `diff` sees a dropped function
-                    if outcomes is not None and (not tc or test["tcId"] in tc):
-                        outcomes[(formula.id, test["tcId"])] = (g["law"], g["dtype"], Outcome("unsupported", message=skip))
-                continue
-            failing, worst, first, counts = [], None, None, {}
-            for test in g["tests"]:
-                if tc and test["tcId"] not in tc:
-                    continue
-                o = run_test(target, formula, test, g["dtype"])
-                if outcomes is not None:
-                    outcomes[(formula.id, test["tcId"])] = (g["law"], g["dtype"], o)
-                counts[o.status] = counts.get(o.status, 0) + 1
-                if isinstance(o.answer, str) and o.answer.startswith("raises"):
-                    counts[o.answer] = counts.get(o.answer, 0) + 1
-                if o.status == "fail":
-                    failing.append(test["tcId"])
-                    first = first or (test, o)
-                if o.ratio is not None and o.status in ("pass", "fail"):
-                    worst = o.ratio if worst is None or o.ratio > worst else worst
-            res.examples = counts.get("pass", 0) + counts.get("fail", 0)
-            res.worst = worst if worst is None or isinstance(worst, Measured) else Measured(float(worst))
-            res.behaviour = ", ".join(f"{k} ({v})" for k, v in sorted(counts.items()) if k.startswith("raises"))
-            if first:
-                test, o = first
-                res.status = "fail"
-                res.message = f"{len(failing)} of {res.examples} tests fail; first, tcId {test['tcId']}: {o.message}"
-                res.counterexample = {"tcId": test["tcId"], "inputs": test["inputs"]}
-                res.replay = f"cgconform vectors check --target {getattr(target, 'replay_name', target.name)} " \
-                             f"--id {formula.id} --tc {test['tcId']}"
-                doc_url = documented.get(g["law"])
-                if doc_url:
-                    res.documented = doc_url
-            elif res.examples == 0:
-                res.status = "skip"
-                res.message = ("no test run: " + ", ".join(f"{v} {k}" for k, v in counts.items())) if counts else \
-                    "no test selected"
-            res.failing = failing
-            results.append(res)
+            why = skip_reason(target.name, target.supports(formula.id), getattr(target, "dtypes", DTYPES),
+                              formula.id, g["dtype"])
+            results.append(skipped_group(target.name, formula.id, g, why, tc, outcomes) if why else
+                           check_group(target, formula, g, tc, outcomes))
     return results
 
 
@@ -926,11 +956,16 @@ def record(target, docs, dtypes=DTYPES) -> dict:
     """The target's answers and errors on every test, with its version and the vectors' versions."""
     outcomes: dict = {}
     check(target, docs, dtypes, outcomes=outcomes)
+    return record_of(target.name, target.version, docs, outcomes)
+
+
+def record_of(name: str, version: str, docs, outcomes: dict) -> dict:
+    """The record of a target's ``outcomes`` (spec ID, tcId) -> (law, dtype, Outcome) on ``docs``."""
     cases = {}
     for (fid, tc), (law, dtype, o) in sorted(outcomes.items()):
         cases[f"{fid}#{tc}"] = {"law": law, "dtype": dtype, "status": o.status,
                                 "ratio": None if o.ratio is None else num(float(o.ratio)), "answer": o.answer}
-    return {"schema": RECORD_SCHEMA, "schemaVersion": 1, "target": target.name, "version": target.version,
+    return {"schema": RECORD_SCHEMA, "schemaVersion": 1, "target": name, "version": version,
             "vectors": {d["specId"]: tests_digest(d) for d in docs}, "cases": cases}
 
 

@@ -4,11 +4,14 @@ crash or a hang). Protocol, one JSON object per line:
 - first, it writes the target's header ({"name", "version", "conventions", "ids"}, or
   {"skip": reason, "kind": "not-installed" | "import-error"} when its library is not installed
   or is installed but its import raised, {"error": ...} when it cannot be built);
-- then, for each request {"law", "dtype"} read from stdin, it writes the LawResult as JSON.
+- then, for each request read from stdin, it writes the LawResult as JSON: for {"law", "dtype"},
+  the law's; for {"vectors": {"specId", "group"}, "tc": [tcIds] or null, "outcomes": bool}, the
+  test group's (vectors.check_group, with "failing", and with "outcomes", [[tcId, status, ratio,
+  answer, message], ...], when asked).
 
 Lines it writes start with MARK, so that whatever a library prints on stdout is ignored. Before
-every call into the target it writes the call's inputs to the case file, so that the parent can
-report the input a crash or a hang happened on."""
+every call into the target it writes the call's inputs (and the vectors test's tcId) to the case
+file, so that the parent can report the input a crash or a hang happened on."""
 from __future__ import annotations
 
 import argparse
@@ -32,15 +35,31 @@ class Traced:
 
         self._target, self._path, self._to_json = target, path, case_to_json
         self.replay_name = replay_name
+        self.tc, self._fd = None, None  # the vectors test being run
 
     def __getattr__(self, name):
         return getattr(self._target, name)
 
+    def at_test(self, tc):
+        """Before a vectors test: its tcId in the case file, as one write of a fixed-width record
+        (a crash cannot leave half of it, so no rename is needed: a rename per test doubled the
+        time of `vectors check`). Its inputs are the parent's already, so calls are not traced."""
+        self.tc = tc
+        if tc is not None:
+            if self._fd is None:
+                self._fd = os.open(self._path, os.O_WRONLY)
+            os.pwrite(self._fd, json.dumps({"tcId": tc}).ljust(40).encode(), 0)
+
     def _trace(self, formula_id, inputs):
+        if self.tc is not None:
+            return
         tmp = self._path + ".tmp"
         with open(tmp, "w") as f:
             json.dump({"id": formula_id, "inputs": self._to_json(inputs)}, f)
         os.replace(tmp, self._path)
+        if self._fd is not None:  # at_test's file was the one replaced
+            os.close(self._fd)
+            self._fd = None
 
     def call(self, formula_id, **inputs):
         self._trace(formula_id, inputs)
@@ -97,6 +116,9 @@ def main(argv=None) -> int:
     traced = Traced(target, args.case_file, args.target)
     for line in sys.stdin:
         req = json.loads(line)
+        if "vectors" in req:
+            _send(_group(traced, req))
+            continue
         r = run_law(get_law(req["law"]), traced, req["dtype"], args.profile, args.seed)
         d = r.to_json()
         doc = (getattr(target, "documented", None) or {}).get(r.law)
@@ -104,6 +126,30 @@ def main(argv=None) -> int:
             d["documented"] = doc  # the library's documented, deliberate behaviour: still a failure
         _send(d)
     return 0
+
+
+def _group(traced, req) -> dict:
+    """A vectors test group on the target (a request {"vectors", "tc", "outcomes"})."""
+    from cgconform.properties import LawResult
+    from cgconform.spec import get
+
+    from . import vectors as V
+
+    fid, group = req["vectors"]["specId"], req["vectors"]["group"]
+    outcomes = {} if req.get("outcomes") else None
+    try:
+        r = V.check_group(traced, get(fid), group, None if req.get("tc") is None else set(req["tc"]), outcomes,
+                          before=traced.at_test)
+    except Exception as e:  # noqa: BLE001 - the check's own code (the target's errors are outcomes)
+        r = LawResult(group["law"], (fid,), traced.name, group["dtype"], "error",
+                      message=f"the vectors check raised {type(e).__name__}: {e}")
+        r.failing = []
+    finally:
+        traced.at_test(None)
+    d = r.to_json()
+    if outcomes is not None:
+        d["outcomes"] = [[tc, o.status, o.ratio, o.answer, o.message] for (_, tc), (_, _, o) in outcomes.items()]
+    return d
 
 
 if __name__ == "__main__":

@@ -41,6 +41,21 @@ class CrashOnZero(Target):
         return {"euclid.norm": norm, "euclid.dot": lambda P, Q: np.sum(np.asarray(P) * np.asarray(Q), axis=-1)}
 
 
+class CrashOnOrigin(Target):
+    """Dies with SIGSEGV on the zero vector [+0, +0, +0] only (one test in each euclid.norm accuracy
+    group of the vectors): `vectors check` must name that test and judge the group's others."""
+
+    name = "crash-on-origin"
+
+    def ops(self):
+        def norm(P):
+            P = np.asarray(P)
+            if P.size and np.all(P == 0) and not np.any(np.signbit(P)):
+                os.kill(os.getpid(), signal.SIGSEGV)
+            return _norm(P)
+        return {"euclid.norm": norm}
+
+
 class HangOnNegative(Target):
     """Never returns when the first component is negative."""
 
