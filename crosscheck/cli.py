@@ -277,11 +277,7 @@ def cmd_check(args) -> int:
         return EXIT_USAGE
     from . import known as K
 
-    try:
-        known = K.load(args.known) if args.known else None
-    except K.KnownFileError as e:
-        _err(f"cgconform check: {e}")
-        return EXIT_USAGE
+    known = K.load(args.known) if args.known else None  # a malformed file: InputFileError, exit 2 (main)
     laws = [l for l in all_laws() if not args.id or any(i in args.id for i in l.ids)]
     reports, stale = [], []
     for name in args.target:
@@ -367,15 +363,13 @@ def default_vectors_dir() -> Path:
     return Path(__file__).resolve().parents[1] / "vectors"
 
 
-def _docs(args):
+def _docs(args, every_id=True):
+    """(folder, docs): the vectors asked for; VectorsError (exit 2, main) when there are none or a
+    file is malformed."""
     from . import vectors as V
 
     folder = Path(args.vectors) if args.vectors else default_vectors_dir()
-    docs = V.load(folder, args.id) if folder.is_dir() else []
-    if not docs:
-        _err(f"no conformance vectors{' for ' + ', '.join(args.id) if args.id else ''} in {folder}"
-             + ("" if folder.is_dir() else " (no such folder)") + "; `cgconform vectors export` writes them")
-    return folder, docs
+    return folder, V.load(folder, args.id, every_id)
 
 
 def cmd_vectors_export(args) -> int:
@@ -417,13 +411,7 @@ def cmd_vectors_check(args) -> int:
     from .check import check_vectors, junit_xml
 
     folder, docs = _docs(args)
-    if not docs:
-        return EXIT_USAGE
-    try:
-        known = K.load(args.known) if args.known else None
-    except K.KnownFileError as e:
-        _err(f"cgconform vectors check: {e}")
-        return EXIT_USAGE
+    known = K.load(args.known) if args.known else None
     if not _names_known("vectors check", args.target):
         return EXIT_USAGE
     reports, stale = [], []
@@ -454,16 +442,17 @@ def cmd_vectors_check(args) -> int:
     return _verdict("vectors check", reports, "groups")
 
 
-def _recorded(cmd, args, docs):
+def _recorded(cmd, args, docs, judged=True):
     """(report, record) of the target on every test of ``docs``, in its own process (the path
-    `vectors check` takes); (report, None) after saying why when it did not load or judged nothing."""
+    `vectors check` takes); (report, None) after saying why when it did not load, or (``judged``)
+    judged nothing."""
     from . import vectors as V
     from .check import check_vectors, unchecked
 
     outcomes: dict = {}
     rep = check_vectors(args.target, docs, V.DTYPES, None, args.timeout, outcomes, _progress(args, args.target))
     _progress_done(args)
-    problems = unchecked([rep], "groups")
+    problems = unchecked([rep], "groups") if judged or rep.status != "checked" else []
     for why in problems:
         _err(f"cgconform {cmd}: {why}")
     return rep, None if problems else V.record_of(rep.name, rep.version, docs, outcomes)
@@ -471,8 +460,6 @@ def _recorded(cmd, args, docs):
 
 def cmd_record(args) -> int:
     folder, docs = _docs(args)
-    if not docs:
-        return EXIT_USAGE
     if not _names_known("record", [args.target]):
         return EXIT_USAGE
     rep, rec = _recorded("record", args, docs)
@@ -488,23 +475,21 @@ def cmd_record(args) -> int:
 
 
 def cmd_diff(args) -> int:
-    """The target now against its record: exit 1 on a regression."""
+    """The target now against its record: exit 1 on a regression; 2 when the record is malformed or
+    holds nothing judged, or the target does not load."""
     from . import vectors as V
 
-    try:
-        before = json.loads(Path(args.record).read_text())
-    except (OSError, json.JSONDecodeError):
-        before = None
-    if not isinstance(before, dict) or before.get("schema") != V.RECORD_SCHEMA:
-        _err(f"cgconform diff: {args.record} is not a record written by `cgconform record`")
+    before = V.load_record(args.record)
+    if not any(c["status"] in ("pass", "fail") for c in before["cases"].values()):
+        _err(f"cgconform diff: {args.record} holds no test that passed or failed: nothing to compare")
         return EXIT_USAGE
-    args.id = args.id or sorted(before.get("vectors", {}))
-    folder, docs = _docs(args)
-    if not docs:
-        return EXIT_USAGE
+    # every ID asked for must have vectors; of the record's own, those still there are compared
+    every_id = bool(args.id)
+    args.id = args.id or sorted(before["vectors"])
+    folder, docs = _docs(args, every_id)
     if not _names_known("diff", [args.target]):
         return EXIT_USAGE
-    rep, after = _recorded("diff", args, docs)
+    rep, after = _recorded("diff", args, docs, judged=False)  # judging nothing now: what passed is no longer run
     if after is None:
         return EXIT_USAGE
     d = V.diff(before, after, args.factor)
@@ -662,9 +647,15 @@ def parser() -> argparse.ArgumentParser:
 
 
 def main(argv=None) -> int:
+    from .inputs import InputFileError
+
     args = parser().parse_args(argv)
     try:
         return args.fn(args)
+    except InputFileError as e:  # a malformed or missing input file: its message names it, where, and why
+        cmd = " ".join(x for x in (args.command, getattr(args, "vcmd", None), getattr(args, "spec_command", None)) if x)
+        _err(f"cgconform {cmd}: {e}")
+        return EXIT_USAGE
     except KeyboardInterrupt:
         return EXIT_USAGE
     except BrokenPipeError:

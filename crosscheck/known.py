@@ -10,27 +10,81 @@ improve."""
 from __future__ import annotations
 
 import fnmatch
-import json
-from pathlib import Path
+
+from .inputs import InputFileError, read_json, schema_error, validator
 
 
-class KnownFileError(ValueError):
+class KnownFileError(InputFileError):
     pass
 
 
+SCHEMA = {
+    "type": "object",
+    "required": ["deviations"],
+    "additionalProperties": False,
+    "properties": {
+        "target": {"type": "string"},
+        "version": {"type": "string"},  # the library's release the file was written for (for people)
+        "deviations": {"type": "array", "items": {
+            "type": "object",
+            "required": ["law", "reason"],
+            "additionalProperties": False,
+            "properties": {
+                "law": {"type": "string"},  # the pattern's form: _pattern_error
+                "dtype": {"enum": ["float32", "float64"]},
+                "tcIds": {"type": "array", "minItems": 1, "items": {"type": "integer", "minimum": 1}},
+                "reason": {"type": "string", "minLength": 1},
+                "url": {"type": "string"},
+            }}},
+    },
+}
+
+
 def load(path) -> dict:
-    """{"target": name or None, "deviations": [...]}; KnownFileError when the file is malformed."""
+    """{"target": name or None, "deviations": [...]}; KnownFileError, naming the file, the JSON path
+    and the rule, when the file is malformed (not JSON, a key the format lacks, a law pattern that
+    could never match a law, a bad dtype or tcIds, no reason)."""
     try:
-        data = json.loads(Path(path).read_text())
-    except (OSError, json.JSONDecodeError) as e:
-        raise KnownFileError(f"known-deviations file {path}: {e}") from None
-    devs = data.get("deviations") if isinstance(data, dict) else None
-    if not isinstance(devs, list):
-        raise KnownFileError(f"known-deviations file {path}: needs a \"deviations\" list")
-    for i, d in enumerate(devs):
-        if not isinstance(d, dict) or not isinstance(d.get("law"), str) or not d.get("reason"):
-            raise KnownFileError(f"known-deviations file {path}: deviation {i} needs \"law\" and \"reason\"")
-    return {"target": data.get("target"), "deviations": devs}
+        data = read_json(path, "known-deviations file")
+    except InputFileError as e:
+        raise KnownFileError(str(e)) from None
+    err = schema_error(validator(SCHEMA), data)
+    if err is None:
+        err = next((f"$.deviations[{i}].law: {e}" for i, d in enumerate(data["deviations"])
+                    for e in [_pattern_error(d["law"])] if e), None)
+    if err:
+        raise KnownFileError(f"known-deviations file {path}: {err}")
+    return {"target": data.get("target"), "deviations": data["deviations"]}
+
+
+def _pattern_error(pattern: str) -> str | None:
+    """Why a deviation's law pattern could never match a law's result; None when it matches some."""
+    from cgconform.properties import all_laws
+
+    fid, sep, law = pattern.partition(":")
+    if not sep or not fid or not law or ":" in law:
+        return f"{pattern!r} is not <spec ID pattern>:<law pattern> (e.g. \"quat.*:rejects*\")"
+    if _unclosed_bracket(pattern):
+        return f"{pattern!r} has a '[' that no ']' closes (fnmatch reads it as a plain '[', which no law has)"
+    if not any(fnmatch.fnmatchcase(l.name, pattern) for l in all_laws()):
+        return f"{pattern!r} matches no law of this cgconform (`cgconform laws` lists them)"
+    return None
+
+
+def _unclosed_bracket(pattern: str) -> bool:
+    """A '[' that fnmatch would read literally: no ']' closes its set (fnmatch.translate's rule)."""
+    i, n = 0, len(pattern)
+    while i < n:
+        c, i = pattern[i], i + 1
+        if c == "[":
+            j = i + (i < n and pattern[i] == "!")
+            j += j < n and pattern[j] == "]"
+            while j < n and pattern[j] != "]":
+                j += 1
+            if j >= n:
+                return True
+            i = j + 1
+    return False
 
 
 def _covers(dev: dict, result: dict) -> bool:

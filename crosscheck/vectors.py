@@ -24,6 +24,8 @@ import numpy as np
 
 from cgconform.properties.accuracy import flat as _flat
 
+from .inputs import InputFileError, read_json, schema_error, validator
+
 SCHEMA_NAME = "cgconform-vectors"
 SCHEMA_VERSION = 1
 DTYPES = ("float64", "float32")
@@ -700,10 +702,138 @@ def export(out: Path, ids=None, progress=None) -> list[Path]:
 
 # --- reading and judging ------------------------------------------------------------------------
 
-def load(folder: Path, ids=None) -> list[dict]:
-    files = sorted(Path(folder).glob("*.json"))
-    docs = [json.loads(p.read_text()) for p in files if p.name != "schema.json"]
-    return [d for d in docs if d.get("schema") == SCHEMA_NAME and (not ids or d["specId"] in ids)]
+class VectorsError(InputFileError):
+    """No vectors where they were looked for, or a vectors file that cgconform cannot use."""
+
+
+def _no_vectors(folder, why, ids=(), hint=True) -> VectorsError:
+    return VectorsError(f"no conformance vectors{' for ' + ', '.join(ids) if ids else ''} in {folder}: {why}"
+                        + ("; `cgconform vectors export` writes them" if hint else ""))
+
+
+def load(folder: Path, ids=None, every_id: bool = True, validate: bool = True) -> list[dict]:
+    """The vectors files in ``folder`` (those of the spec IDs ``ids`` only, when given), each valid
+    against SCHEMA and readable by this cgconform (its spec IDs, their inputs). JSON files of other
+    kinds beside them are left alone. VectorsError, naming the folder or the file and why: no such
+    folder; no vectors in it; no file for an ID of ``ids`` (for any one of them when ``every_id``,
+    else for all of them); a file that is not JSON (truncated), of a schema name or version this
+    cgconform does not read, invalid against the schema, or for a spec ID or inputs it lacks."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise _no_vectors(folder, "no such folder" if not folder.exists() else "not a folder")
+    files = sorted(p for p in folder.glob("*.json") if p.name != "schema.json")
+    if not files:
+        raise _no_vectors(folder, "it has no .json files (besides schema.json)")
+    found = []
+    for p in files:
+        try:
+            data = p.read_bytes()
+        except OSError as e:
+            raise VectorsError(f"vectors file {p}: cannot be read: {e.strerror or e}") from None
+        doc = read_json(p, "vectors file", data)
+        if _is_vectors(p, doc):
+            found.append((p, data, doc))
+    if not found:
+        raise _no_vectors(folder, f"no .json file in it is a {SCHEMA_NAME} file (\"schema\": \"{SCHEMA_NAME}\"; "
+                                  f"{len(files)} looked at)")
+    if ids:
+        want = list(dict.fromkeys(ids))
+        found = [x for x in found if x[2].get("specId") in want]
+        missing = [i for i in want if i not in {x[2]["specId"] for x in found}]
+        if missing and (every_id or len(missing) == len(want)):
+            from cgconform.spec import all_formulas
+
+            unknown = [i for i in missing if i not in {f.id for f in all_formulas()}]
+            raise _no_vectors(folder, f"none of its files is for {'it' if len(missing) == 1 else 'them'}" + (
+                f" ({', '.join(unknown)}: no such spec ID, see `cgconform spec list`)" if unknown else ""), missing,
+                hint=len(unknown) < len(missing))
+    seen = {}
+    for p, data, doc in found:
+        if validate:
+            _validate(p, data, doc)
+        fid = doc.get("specId")
+        if fid in seen:
+            raise VectorsError(f"vectors files {seen[fid]} and {p} both hold spec ID {fid}: keep one")
+        seen[fid] = p
+    return [doc for _, _, doc in found]
+
+
+def _is_vectors(path, doc) -> bool:
+    """Whether a JSON file is a vectors file (by its "schema"); VectorsError for one of a schema
+    name or version that this cgconform does not read."""
+    name = doc.get("schema") if isinstance(doc, dict) else None
+    if not isinstance(name, str) or not name.startswith(SCHEMA_NAME):
+        return False
+    reads = f"this cgconform reads {SCHEMA_NAME!r} version {SCHEMA_VERSION} only"
+    if name != SCHEMA_NAME:
+        raise VectorsError(f"vectors file {path}: $.schema: {name!r} is not a schema name cgconform knows: {reads}")
+    if "schemaVersion" in doc and doc["schemaVersion"] != SCHEMA_VERSION:
+        raise VectorsError(f"vectors file {path}: $.schemaVersion: {doc['schemaVersion']!r} is not understood: {reads}")
+    return True
+
+
+_VALIDATOR = _SCHEMA_DIGEST = None  # built once a process
+
+
+def _validate(path, data: bytes, doc) -> None:
+    """VectorsError unless the file is valid against SCHEMA and readable by this cgconform.
+
+    Validating is slow (jsonschema in pure Python: about a second a file, 1.5 to 2 minutes for the
+    93 committed files), so a file's content digest is remembered, per schema digest, in the user's
+    cache once it has validated: the same bytes against the same schema (and jsonschema release)
+    need no second look, and any change to the file is validated afresh. What depends on this
+    cgconform's spec (its IDs, their inputs) is cheap and checked every time."""
+    global _VALIDATOR
+    marker = _cache_marker(data)
+    if marker is None or not marker.exists():
+        if _VALIDATOR is None:
+            _VALIDATOR = validator(SCHEMA)
+        err = schema_error(_VALIDATOR, doc)
+        if err:
+            raise VectorsError(f"vectors file {path}: {err}")
+        if marker is not None:
+            try:
+                marker.parent.mkdir(parents=True, exist_ok=True)
+                marker.touch()
+            except OSError:  # a read-only cache: validate every time
+                pass
+    err = _unreadable(doc)
+    if err:
+        raise VectorsError(f"vectors file {path}: {err}")
+
+
+def _cache_marker(data: bytes):
+    """The cache file that says these bytes are valid against SCHEMA ($XDG_CACHE_HOME/cgconform, or
+    ~/.cache/cgconform), or None when there is no home for it."""
+    import importlib.metadata
+    import os
+
+    global _SCHEMA_DIGEST
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    if not os.path.isabs(base):
+        return None
+    if _SCHEMA_DIGEST is None:
+        blob = json.dumps(SCHEMA, sort_keys=True) + importlib.metadata.version("jsonschema")
+        _SCHEMA_DIGEST = hashlib.sha256(blob.encode()).hexdigest()[:16]
+    return Path(base) / "cgconform" / "validated" / f"{_SCHEMA_DIGEST}-{hashlib.sha256(data).hexdigest()}"
+
+
+def _unreadable(doc) -> str | None:
+    """Why this cgconform cannot check a schema-valid file: a spec ID it lacks, a test whose inputs
+    are not the ID's; None when it can."""
+    from cgconform.spec import get
+
+    try:
+        formula = get(doc["specId"])
+    except KeyError:
+        return f"$.specId: {doc['specId']!r} is not a spec ID of this cgconform (`cgconform spec list`)"
+    names = sorted(a.name for a in formula.inputs)
+    for i, g in enumerate(doc["testGroups"]):
+        for j, t in enumerate(g["tests"]):
+            if sorted(t["inputs"]) != names:
+                return (f"$.testGroups[{i}].tests[{j}].inputs: has {', '.join(sorted(t['inputs'])) or 'none'}; "
+                        f"the inputs of {formula.id} are {', '.join(names)}")
+    return None
 
 
 def case_of(formula, test, dtype_name) -> dict:
@@ -950,6 +1080,35 @@ def check(target, docs, dtypes=DTYPES, tc=None, outcomes=None):
 # --- the regression oracle -------------------------------------------------------------------------
 
 RECORD_SCHEMA = "cgconform-record"
+# what `diff` reads of a record (its other fields are for people)
+RECORD_FILE_SCHEMA = {
+    "type": "object",
+    "required": ["schema", "schemaVersion", "target", "version", "vectors", "cases"],
+    "properties": {
+        "schema": {"const": RECORD_SCHEMA},
+        "schemaVersion": {"const": 1},
+        "target": {"type": "string"},
+        "version": {"type": ["string", "null"]},
+        "vectors": {"type": "object", "additionalProperties": {"type": "string"}},
+        "cases": {"type": "object", "additionalProperties": {
+            "type": "object", "required": ["law", "dtype", "status", "ratio"],
+            "properties": {"law": {"type": "string"}, "dtype": {"enum": list(DTYPES)},
+                           "status": {"enum": ["pass", "fail", "unsupported", "not-checked"]},
+                           "ratio": {"anyOf": [_NUMBER, {"type": "null"}]}}}},
+    },
+}
+
+
+def load_record(path) -> dict:
+    """A record written by `cgconform record`; InputFileError naming the file, the JSON path and
+    the rule when it is not one."""
+    rec = read_json(path, "record file")
+    if not isinstance(rec, dict) or rec.get("schema") != RECORD_SCHEMA:
+        raise InputFileError(f"{path} is not a record written by `cgconform record` ($.schema is not {RECORD_SCHEMA!r})")
+    err = schema_error(validator(RECORD_FILE_SCHEMA), rec)
+    if err:
+        raise InputFileError(f"record file {path}: {err}")
+    return rec
 
 
 def record(target, docs, dtypes=DTYPES) -> dict:

@@ -145,7 +145,7 @@ def test_export_twice_in_one_process_is_byte_identical(tmp_path):
 
 @pytest.mark.parametrize("backend", ["numpy", "torch"])
 def test_impl_passes_every_vector(backend):
-    results = V.check(ImplTarget(backend), V.load(VEC))
+    results = V.check(ImplTarget(backend), V.load(VEC, validate=False))  # validity: the test above, per file
     bad = [(r.law, r.dtype, r.message) for r in results if r.status != "pass"]
     assert not bad, bad[:5]
     assert sum(r.examples for r in results) >= 15000
@@ -167,7 +167,7 @@ def test_planted_bugs_that_an_exported_law_catches_fail_the_vectors():
     """The vectors alone catch every planted bug (tests/planted) caught by a law whose cases they carry
     (accuracy, seed examples, bad input, NaN); 386 of the 391 numpy ones. The other five are caught only by
     laws between IDs or on exact endpoints, which a table of cases cannot express."""
-    docs = {d["specId"]: d for d in V.load(VEC)}
+    docs = {d["specId"]: d for d in V.load(VEC, validate=False)}
     missed = []
     for p in all_planted():
         if p.backend != "numpy":

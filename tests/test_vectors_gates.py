@@ -181,3 +181,197 @@ def test_a_vectors_check_that_judges_nothing_exits_2(tmp_path):
     assert r.returncode == 1 and "nothing judged" not in r.stderr, r.stderr  # each judged its euclid.norm groups
     r = cli("record", "--target", "tests.targets:UserNorm", "--id", "euclid.dot", "--out", tmp_path / "o.json")
     assert r.returncode == 2 and "nothing judged" in r.stderr and not (tmp_path / "o.json").exists(), r.stderr
+
+
+# --- no vectors, malformed input files: exit 2 with the file, the JSON path and the rule -----------
+
+def copy_of(tmp_path, fid="euclid.norm", change=None, text=None):
+    """A folder holding the committed vectors file of ``fid``, changed by ``change(doc)`` or replaced by ``text``."""
+    folder = tmp_path / "vec"
+    folder.mkdir(exist_ok=True)
+    doc = json.loads((VEC / f"{fid}.json").read_text())
+    if change:
+        change(doc)
+    (folder / f"{fid}.json").write_text(text if text is not None else json.dumps(doc))
+    return folder
+
+
+def own_cache(tmp_path):
+    """An environment whose validation cache is fresh (so that every file is validated here)."""
+    import os
+
+    return dict(os.environ, XDG_CACHE_HOME=str(tmp_path / "cache"))
+
+
+def test_no_vectors_found_exits_2_with_the_path_and_why(tmp_path):
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "package.json").write_text('{"name": "not vectors"}')
+    one = copy_of(tmp_path)
+    cases = [
+        (["--vectors", tmp_path / "none"], f"no conformance vectors in {tmp_path / 'none'}: no such folder"),
+        (["--vectors", tmp_path / "empty"], f"no conformance vectors in {tmp_path / 'empty'}: it has no .json files"),
+        (["--vectors", tmp_path / "other"], f"no conformance vectors in {tmp_path / 'other'}: no .json file in it is a "
+                                            "cgconform-vectors file"),
+        (["--vectors", one, "--id", "euclid.dot"], f"no conformance vectors for euclid.dot in {one}: none of its files"),
+        (["--vectors", one, "--id", "euclid.norm", "--id", "quat.nope"],
+         f"no conformance vectors for quat.nope in {one}: none of its files is for it (quat.nope: no such spec ID"),
+    ]
+    for args, said in cases:
+        r = cli("vectors", "check", "--target", "impl-numpy", *args, "--quiet")
+        assert r.returncode == 2 and said in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
+    rec = tmp_path / "rec.json"
+    assert cli("record", "--target", "tests.targets:UserNorm", "--vectors", one, "--out", rec).returncode == 0
+    for cmd in (["record", "--out", tmp_path / "o.json"], ["diff", rec]):
+        r = cli(*cmd, "--target", "tests.targets:UserNorm", "--vectors", tmp_path / "other")
+        assert r.returncode == 2 and f"cgconform {cmd[0]}: no conformance vectors in {tmp_path / 'other'}: no .json " \
+            "file in it is a cgconform-vectors file" in r.stderr, r.stderr
+    # diff: an ID asked for must have vectors; of the record's own, those still there are enough
+    r = cli("diff", rec, "--target", "tests.targets:UserNorm", "--vectors", one, "--id", "euclid.dot")
+    assert r.returncode == 2 and f"no conformance vectors for euclid.dot in {one}" in r.stderr, r.stderr
+    r = cli("vectors", "check", "--target", "impl-numpy", "--vectors", one, "--quiet", env=own_cache(tmp_path))
+    assert r.returncode == 0, r.stderr  # the copy itself is good: the failures above are the folders'
+
+
+def _drop_P(doc):
+    del doc["testGroups"][0]["tests"][0]["inputs"]["P"]
+
+
+MALFORMED = [
+    ("schema: a rule", lambda d: d["testGroups"][1]["tests"][2].update(tcId=0),
+     ["$.testGroups[1].tests[2].tcId: 0 is less than the minimum of 1", "tcId/minimum"]),
+    ("schema: a key", lambda d: d["testGroups"][0]["tests"][1].update(tolerence=1),
+     ["$.testGroups[0].tests[1]: Additional properties are not allowed ('tolerence' was unexpected)"]),
+    ("schema: a type", lambda d: d["testGroups"][0].update(dtype="float16"),
+     ["$.testGroups[0].dtype: 'float16' is not one of ['float64', 'float32']"]),
+    ("schemaVersion", lambda d: d.update(schemaVersion=2),
+     ["$.schemaVersion: 2 is not understood: this cgconform reads 'cgconform-vectors' version 1 only"]),
+    ("schema name", lambda d: d.update(schema="cgconform-vectors-ng"),
+     ["$.schema: 'cgconform-vectors-ng' is not a schema name cgconform knows", "version 1 only"]),
+    ("spec ID", lambda d: d.update(specId="euclid.nonesuch"),
+     ["$.specId: 'euclid.nonesuch' is not a spec ID of this cgconform"]),
+    ("inputs", _drop_P, ["$.testGroups[0].tests[0].inputs: has none; the inputs of euclid.norm are P"]),
+]
+
+
+@pytest.mark.parametrize("what, change, said", MALFORMED, ids=[m[0] for m in MALFORMED])
+def test_a_malformed_vectors_file_exits_2_with_the_file_the_path_and_the_rule(tmp_path, what, change, said):
+    folder = copy_of(tmp_path, change=change)
+    r = cli("vectors", "check", "--target", "impl-numpy", "--vectors", folder, "--quiet", env=own_cache(tmp_path))
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stdout + r.stderr
+    assert f"cgconform vectors check: vectors file {folder / 'euclid.norm.json'}: " in r.stderr, r.stderr
+    assert all(s in r.stderr for s in said), r.stderr
+
+
+def test_a_truncated_vectors_file_exits_2_with_line_and_column(tmp_path):
+    text = (VEC / "euclid.norm.json").read_text()
+    folder = copy_of(tmp_path, text=text[:len(text) // 2])
+    r = cli("vectors", "check", "--target", "impl-numpy", "--vectors", folder, "--quiet")
+    line = text[:len(text) // 2].count("\n") + 1
+    assert r.returncode == 2 and "Traceback" not in r.stderr, r.stderr
+    assert f"vectors file {folder / 'euclid.norm.json'}: not valid JSON (truncated?): " in r.stderr, r.stderr
+    assert f" at line {line}, column " in r.stderr, r.stderr
+
+
+def test_the_validation_cache_is_used_and_never_hides_a_changed_file(tmp_path, monkeypatch):
+    """Once a file's bytes have validated, the schema is not run on them again; a file whose bytes change is
+    validated afresh (and a malformed one is never remembered)."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    folder = copy_of(tmp_path)
+    assert V.load(folder)[0]["specId"] == "euclid.norm"
+    marks = list((tmp_path / "cache" / "cgconform" / "validated").iterdir())
+    assert len(marks) == 1
+
+    class Refuses:  # a validator that finds every file invalid
+        def iter_errors(self, doc):
+            from jsonschema import ValidationError
+
+            yield ValidationError("refused", path=["x"])
+
+    monkeypatch.setattr(V, "_VALIDATOR", Refuses())
+    assert V.load(folder)  # the remembered bytes: not validated again
+    copy_of(tmp_path, change=lambda d: d.update(generatedBy=d["generatedBy"] + " "))  # valid, other bytes
+    with pytest.raises(V.VectorsError, match=r"\$\.x: refused"):
+        V.load(folder)
+    monkeypatch.setattr(V, "_VALIDATOR", None)
+    copy_of(tmp_path, change=lambda d: d["testGroups"][0].update(law=7))
+    with pytest.raises(V.VectorsError, match=r"\$\.testGroups\[0\]\.law: 7 is not of type 'string'"):
+        V.load(folder)
+    assert len(list(marks[0].parent.iterdir())) == 1  # the malformed bytes were not remembered
+
+
+KNOWN = [
+    ({"deviations": [], "targt": "scipy"}, "$: Additional properties are not allowed ('targt' was unexpected)"),
+    ({"deviations": [{"law": "quat.to_matrix:accuracy", "reason": "r"}, {"law": "quat.to_matrix:rejects",
+                                                                        "reason": "r", "tcids": [1]}]},
+     "$.deviations[1]: Additional properties are not allowed ('tcids' was unexpected)"),
+    ({"deviations": [{"law": 3, "reason": "r"}]}, "$.deviations[0].law: 3 is not of type 'string'"),
+    ({"deviations": [{"law": "quat.to_matrix", "reason": "r"}]},
+     "$.deviations[0].law: 'quat.to_matrix' is not <spec ID pattern>:<law pattern>"),
+    ({"deviations": [{"law": "quat.[to:accuracy", "reason": "r"}]},
+     "$.deviations[0].law: 'quat.[to:accuracy' has a '[' that no ']' closes"),
+    ({"deviations": [{"law": "quat.to_matrix:acuracy", "reason": "r"}]},
+     "$.deviations[0].law: 'quat.to_matrix:acuracy' matches no law of this cgconform"),
+    ({"deviations": [{"law": "quat.*:accuracy", "reason": "r", "dtype": "float16"}]},
+     "$.deviations[0].dtype: 'float16' is not one of ['float32', 'float64']"),
+    ({"deviations": [{"law": "quat.*:accuracy", "reason": "r", "tcIds": [3, -1]}]},
+     "$.deviations[0].tcIds[1]: -1 is less than the minimum of 1"),
+    ({"deviations": [{"law": "quat.*:accuracy", "reason": "r", "tcIds": "3"}]},
+     "$.deviations[0].tcIds: '3' is not of type 'array'"),
+    ({"deviations": [{"law": "quat.*:accuracy", "reason": "r", "tcIds": [True]}]},
+     "$.deviations[0].tcIds[0]: True is not of type 'integer'"),
+    ({"deviations": [{"law": "quat.*:accuracy"}]}, "$.deviations[0]: 'reason' is a required property"),
+    ({"deviations": [{"law": "quat.*:accuracy", "reason": ""}]}, "$.deviations[0].reason: '' should be non-empty"),
+]
+
+
+@pytest.mark.parametrize("content, said", KNOWN, ids=[k[1].split(":")[0] + str(i) for i, k in enumerate(KNOWN)])
+def test_a_malformed_known_deviations_file_exits_2_with_the_path_and_the_rule(tmp_path, content, said):
+    known = tmp_path / "known.json"
+    known.write_text(json.dumps(content))
+    r = cli("vectors", "check", "--target", "impl-numpy", "--id", "euclid.norm", "--known", known, "--quiet")
+    assert r.returncode == 2 and f"cgconform vectors check: known-deviations file {known}: {said}" in r.stderr, r.stderr
+
+
+def test_known_deviations_files_in_the_documented_form_are_read(tmp_path):
+    """The form README shows (target, version, law patterns, dtype, tcIds, url) loads, for `check` too; the
+    rules above hold there as well."""
+    known = tmp_path / "known.json"
+    known.write_text(json.dumps({"target": "impl-numpy", "version": "1", "deviations": [
+        {"law": "euclid.norm:acc*", "dtype": "float64", "tcIds": [1, 2], "reason": "r", "url": "https://x.invalid"},
+        {"law": "quat.*:rejects*", "reason": "r"}]}))
+    r = cli("vectors", "check", "--target", "impl-numpy", "--id", "euclid.norm", "--known", known, "--quiet")
+    assert r.returncode == 0 and "stale known deviation" in r.stdout, r.stdout + r.stderr
+    known.write_text(json.dumps({"deviations": [{"law": "euclid.norm:[accuracy", "reason": "r"}]}))
+    r = cli("check", "--target", "impl-numpy", "--id", "euclid.norm", "--known", known, "--quiet")
+    assert r.returncode == 2 and "cgconform check: known-deviations file" in r.stderr and "'['" in r.stderr, r.stderr
+
+
+def test_a_malformed_record_exits_2_with_the_path_and_the_rule(tmp_path):
+    rec = tmp_path / "rec.json"
+    assert cli("record", "--target", "tests.targets:UserNorm", "--id", "euclid.norm", "--out", rec).returncode == 0
+    good = json.loads(rec.read_text())
+    key = next(iter(good["cases"]))
+
+    def changed(f):
+        d = json.loads(json.dumps(good))
+        f(d)
+        return json.dumps(d)
+
+    cases = [
+        (changed(lambda d: d["cases"][key].update(status="passed")),
+         f"$.cases['{key}'].status: 'passed' is not one of ['pass', 'fail', 'unsupported', 'not-checked']"),
+        (changed(lambda d: d["cases"][key].pop("law")), f"$.cases['{key}']: 'law' is a required property"),
+        (changed(lambda d: d.update(schemaVersion=2)), "$.schemaVersion: 1 was expected"),
+        (rec.read_text()[:100], "not valid JSON (truncated?)"),
+        (changed(lambda d: d.update(schema="cgconform-vectors")), "is not a record written by `cgconform record`"),
+        (changed(lambda d: d["cases"].clear()), "holds no test that passed or failed: nothing to compare"),
+    ]
+    bad = tmp_path / "bad.json"
+    for text, said in cases:
+        bad.write_text(text)
+        r = cli("diff", bad, "--target", "tests.targets:UserNorm")
+        assert r.returncode == 2 and said in r.stderr and str(bad) in r.stderr and "Traceback" not in r.stderr, \
+            (said, r.stderr)
+    r = cli("diff", rec, "--target", "tests.targets:UserNorm")
+    assert r.returncode == 0 and "0 regressions" in r.stdout, r.stdout + r.stderr  # the good record diffs clean
