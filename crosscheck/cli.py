@@ -612,14 +612,18 @@ def parser() -> argparse.ArgumentParser:
     vc.add_argument("--quiet", action="store_true")
     vc.set_defaults(fn=cmd_vectors_check)
 
-    rc = sub.add_parser("record", help="a target's answers and errors on the vectors, for `diff` later")
+    rc = sub.add_parser("record", help="a target's answers and errors on the vectors, for `diff` later",
+                        epilog="exit codes: 0 recorded; 2 the target did not load or judged no test, no vectors were "
+                               "found, or an input file is malformed (nothing is written)")
     rc.add_argument("--target", required=True)
     rc.add_argument("--out", required=True)
     rc.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
     rc.add_argument("--id", action="append", help="only this ID (repeatable)")
     rc.add_argument("--timeout", type=float, default=None, help="seconds per test group (as for `vectors check`)")
     rc.set_defaults(fn=cmd_record)
-    df = sub.add_parser("diff", help="what changed since a record: exit 1 on a regression")
+    df = sub.add_parser("diff", help="what changed since a record: exit 1 on a regression",
+                        epilog="exit codes: 0 no regression; 1 a regression; 2 the target did not load, the record "
+                               "is malformed or holds no judged test, or no vectors were found")
     df.add_argument("record")
     df.add_argument("--target", required=True)
     df.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")

@@ -7,9 +7,10 @@ knows about any library. Each op takes the spec's inputs as numpy arrays (keywor
 named as in ``cgconform spec show ID``; batch dimensions first) and returns a numpy array.
 
 The base class finds the library (a TargetUnavailable, an ImportError, when it is not installed
-or its import raises: `run` skips the target with that reason, `check` exits 2) and its version, and offers the edge helpers every adapter needs:
-quaternion reordering, per-item loops for libraries that take one rotation at a time, name
-look-ups across library versions, dtype handling. ``TensorAdapter`` is for autodiff libraries
+or its import raises: `run` skips the target with that reason, `check` exits 2) and its version,
+and offers the edge helpers every adapter needs: quaternion reordering, per-item loops for
+libraries that take one rotation at a time, name look-ups across library versions, dtype
+handling. ``TensorAdapter`` is for autodiff libraries
 (torch, jax): ops written once on tensors give both the numpy ops and the vector-Jacobian
 products the gradient laws use."""
 from __future__ import annotations
