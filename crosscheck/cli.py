@@ -382,7 +382,7 @@ def cmd_vectors_export(args) -> int:
         if not args.quiet and sys.stderr.isatty():
             print(f"\r{i + 1}/{n} {fid}"[:100].ljust(100), end="", file=sys.stderr, flush=True)
 
-    paths = V.export(out, args.id, progress)
+    paths = V.export(out, args.id, progress, memo_dir=args.memo)
     if not args.quiet and sys.stderr.isatty():
         print("\r" + " " * 100 + "\r", end="", file=sys.stderr)
     n = sum(json.loads(p.read_text())["numberOfTests"] for p in paths)
@@ -595,6 +595,9 @@ def parser() -> argparse.ArgumentParser:
     ve = vsub.add_parser("export", help="write vectors/<ID>.json for every spec ID (and schema.json)")
     ve.add_argument("--out", help="folder (default: the checkout's vectors/)")
     ve.add_argument("--id", action="append", help="only this ID (repeatable)")
+    ve.add_argument("--memo", help="a folder where the exact part of every test (expected values, tolerances, "
+                                   "flags: mpmath's, the same on every machine) is kept for the next export, "
+                                   "which then redoes only the floating-point work")
     ve.add_argument("--quiet", action="store_true")
     ve.set_defaults(fn=cmd_vectors_export)
     vc = vsub.add_parser("check", help="check targets against the vectors (exit codes and JSON as `check`)",

@@ -98,11 +98,12 @@ EXPECTS = {
 
 
 # The JSON Schema of a vectors file (written as vectors/schema.json by export).
+# A value and a tolerance are written as type lists, not anyOf alternatives: the same files are
+# valid, and jsonschema checks them 2.5 times as fast (it tries each alternative of an anyOf).
 _NUMBER = {"anyOf": [{"type": "number"}, {"enum": ["NaN", "Infinity", "-Infinity"]}]}
-_VALUE = {"anyOf": [_NUMBER, {"type": "boolean"}, {"type": "string"}, {"type": "null"},
-                    {"type": "array", "items": {"$ref": "#/$defs/value"}}]}
-_TOL = {"anyOf": [{"type": "number", "minimum": 0}, {"const": "Infinity"},
-                  {"type": "array", "items": {"$ref": "#/$defs/tolerance"}}]}
+_VALUE = {"type": ["number", "string", "boolean", "null", "array"], "items": {"$ref": "#/$defs/value"}}  # NaN: a string
+_TOL = {"type": ["number", "string", "array"], "minimum": 0, "if": {"type": "string"}, "then": {"const": "Infinity"},
+        "items": {"$ref": "#/$defs/tolerance"}}
 SCHEMA = {
     "$schema": "https://json-schema.org/draft/2020-12/schema",
     "$id": "https://cgconform.invalid/vectors/schema.json",
@@ -321,7 +322,8 @@ def _inputs_json(formula, case) -> dict:
 def _members_json(formula, ans, ex, dtype):
     """(expected, tolerance, tolerance on a target that flushes subnormals or None) for each member
     of the answer set. The flushing tolerance (eta the smallest normal, as the laws allow such a
-    target) is written where it differs (as doubles) from the other."""
+    target) is written where it differs (as doubles) from the other. The bounds' scales, like the
+    answers, have their exact zeros made exact (spec.exact.settled)."""
     from cgconform.properties.accuracy import component_bounds
     from cgconform.spec import exact as X
 
@@ -329,7 +331,8 @@ def _members_json(formula, ans, ex, dtype):
         # exact outputs: a kind, a bool, None (either), or a number the dtype holds exactly (a transpose)
         return [(_nest(lambda v: v if v is None or isinstance(v, (bool, str)) else num(X.round_to(v, dtype)), m),
                  None, None) for m in ans["members"]]
-    bounds, flushed = component_bounds(formula, ex, dtype), component_bounds(formula, ex, dtype, flush=True)
+    bounds = component_bounds(formula, ex, dtype, settle=True)
+    flushed = component_bounds(formula, ex, dtype, flush=True, settle=True)
     out = []
     for m in ans["members"]:
         vals = _flat(m)
@@ -365,52 +368,53 @@ def _number_flags(formula, case, dtype) -> set:
 
 
 def _regime_flags(formula, case, ex, dtype) -> list:
-    """What regime the inputs are in (the flags of NOTES), read off the exact inputs in float64."""
+    """What regime the inputs are in (the flags of NOTES), decided exactly on the exact inputs (their
+    Fractions, and mpmath where a square root or an angle is needed): the same flags on every machine."""
+    from cgconform.spec import exact as X
+
     flags = _number_flags(formula, case, dtype)
+    MP, near = X.MP, Fraction(THRESHOLD)
     vecs = []
     for arg in formula.inputs:
         v = case[arg.name]
-        if not (isinstance(v, np.ndarray) and v.dtype.kind == "f"):
+        if not (isinstance(v, np.ndarray) and v.dtype.kind == "f") or not np.all(np.isfinite(v)):
             continue
-        a = np.asarray(v, dtype=np.float64)
-        if not np.all(np.isfinite(a)):
-            continue
-        k, shape = arg.kind, tuple(arg.shape)
+        e, k, shape = ex[arg.name], arg.kind, tuple(arg.shape)
         if k in ("rotation", "matrix", "rigid") and shape in ((3, 3), (4, 4)):
-            tr = float(np.trace(a[:3, :3]))
-            th = math.acos(min(1.0, max(-1.0, (tr - 1) / 2)))
-            flags |= _angle_flags(th, turn=False)
-            if tr + 1 < THRESHOLD:
+            tr = e[0][0] + e[1][1] + e[2][2]
+            flags |= _angle_flags(MP.acos(X.to_mp(min(Fraction(1), max(Fraction(-1), (tr - 1) / 2)))), turn=False)
+            if tr + 1 < near:
                 flags.add("TraceNearMinusOne")
         elif k in ("quaternion", "unit_quaternion") and shape == (4,):
-            n = float(np.linalg.norm(a))
-            if n > 0:
-                flags |= _angle_flags(2 * math.atan2(float(np.linalg.norm(a[1:])), abs(float(a[0]))), turn=False)
-                if abs(a[0]) / n < THRESHOLD:
+            n2 = sum(x * x for x in e)
+            if n2 > 0:
+                flags |= _angle_flags(2 * MP.atan2(X.mp_sqrt(n2 - e[0] * e[0]), abs(X.to_mp(e[0]))), turn=False)
+                if e[0] * e[0] < near * near * n2:  # |w| / |q| < 1e-3
                     flags.add("WNearZero")
-            if k == "unit_quaternion" and sum(x * x for x in ex[arg.name]) not in (0, 1):
+            if k == "unit_quaternion" and n2 not in (0, 1):
                 flags.add("NearUnit")
         elif k == "rotation_vector":
-            th = float(np.linalg.norm(a))
-            flags |= _angle_flags(th)
-            if th > math.pi:
+            flags |= _angle_flags(X.vnorm(e))
+            if X.to_mp(X.vdot(e, e)) > MP.pi ** 2:
                 flags.add("BeyondPi")
         elif k == "angle" and shape == ():
-            t = abs(float(a))
-            flags |= _angle_flags(t % (2 * math.pi)) | (_angle_flags(t) & {"NearTwoPi"})
+            t = abs(e)
+            with MP.workprec(X.PREC_BITS + max(0, t.numerator.bit_length() - t.denominator.bit_length())):
+                turns = X.to_mp(t) % (2 * MP.pi)  # exact to 2^-200 whatever the size of t
+            flags |= _angle_flags(turns) | (_angle_flags(X.to_mp(t)) & {"NearTwoPi"})
         elif k in ("vector", "unit_vector", "point") and shape == (3,):
-            vecs.append(a)
-            if int(np.sum(a == 0)) == 2:
+            vecs.append(e)
+            if sum(x == 0 for x in e) == 2:
                 flags.add("OnAxis")
-            if k == "unit_vector" and sum(x * x for x in ex[arg.name]) not in (0, 1):
+            if k == "unit_vector" and X.vdot(e, e) not in (0, 1):
                 flags.add("NearUnit")
     if len(vecs) == 2 and formula.chapter in (2, 7):
-        n = float(np.linalg.norm(vecs[0]) * np.linalg.norm(vecs[1]))
-        if n > 0 and math.isfinite(n):
-            c = float(np.dot(vecs[0], vecs[1])) / n
-            if c > 1 - 1e-6:
+        n = X.vnorm(vecs[0]) * X.vnorm(vecs[1])
+        if n > 0:
+            c = X.to_mp(X.vdot(vecs[0], vecs[1])) / n
+            if c > 1 - MP.mpf(10) ** -6:
                 flags.add("Parallel")
-            elif c < -1 + 1e-6:
+            elif c < -1 + MP.mpf(10) ** -6:
                 flags.add("Antiparallel")
     lock = _lock(formula, ex)
     if lock is not None and lock < THRESHOLD:
@@ -419,14 +423,19 @@ def _regime_flags(formula, case, ex, dtype) -> list:
 
 
 def _angle_flags(th, turn=True) -> set:
+    """The angle flags of an exact angle (an mpf or Fraction)."""
+    from cgconform.spec import exact as X
+
+    pi, near = X.MP.pi, X.MP.mpf(THRESHOLD)
+    th = X.to_mp(th) if not hasattr(th, "_mpf_") else th
     out = set()
-    if th < THRESHOLD:
+    if th < near:
         out.add("NearZero")
-    if abs(th - math.pi / 2) < THRESHOLD or abs(th - 3 * math.pi / 2) < THRESHOLD:
+    if abs(th - pi / 2) < near or abs(th - 3 * pi / 2) < near:
         out.add("NearHalfPi")
-    if abs(th - math.pi) < THRESHOLD:
+    if abs(th - pi) < near:
         out.add("NearPi")
-    if turn and abs(th - 2 * math.pi) < THRESHOLD:
+    if turn and abs(th - 2 * pi) < near:
         out.add("NearTwoPi")
     return out
 
@@ -512,10 +521,11 @@ def _generator() -> str:
         f"{p} {version(p)}" for p in ("hypothesis", "mpmath", "numpy")) + ")"
 
 
-def build(formula) -> dict:
-    """The vectors file of one spec ID, as a dict (written by ``write``)."""
-    from cgconform.properties.accuracy import exact_inputs
-    from cgconform.properties.law import OutOfDomain
+def build(formula, memo=None) -> dict:
+    """The vectors file of one spec ID, as a dict (written by ``write``). ``memo`` (crosscheck.memo):
+    the exact part of each valid test (its domain, expected values, tolerances, flags) is taken from
+    it where it holds the same case, and put there otherwise."""
+    from cgconform.impl.core import correctly_rounded
 
     literals = _literals(formula)
     groups, tc, seen = [], 0, set()
@@ -526,20 +536,18 @@ def build(formula) -> dict:
             key = _key(case)
             if (law_name, dtype_name, key) in seen:
                 continue
-            test = None
             if origin in ("bad", "nan"):
                 test = _invalid_test(formula, law_name, origin, case, dtype)
             else:
-                try:
-                    ex = exact_inputs(formula, case)
-                except OutOfDomain:
+                test = _exact_part(formula, origin, case, dtype, key, memo)
+                if test is None:
                     continue
-                if not _in_domain(formula, ex, dtype):
-                    continue
-                test = _valid_test(formula, origin, case, ex, dtype)
-            # the literal versions check no input, so bad input and NaN say nothing of the erratum
+            # the literal versions check no input, so bad input and NaN say nothing of the erratum; they
+            # run with correctly rounded elementary functions, so that the flag is the same everywhere
             for key_, target in (literals if test["result"] != "invalid" else []):
-                if run_test(target, formula, test, dtype_name).status == "fail":
+                with correctly_rounded():
+                    failed = run_test(target, formula, test, dtype_name).status == "fail"
+                if failed:
                     test["flags"] = sorted(set(test["flags"]) | {"Erratum"})
                     test["comment"] += f"; the seed as written ({key_}) fails here"
             seen.add((law_name, dtype_name, key))
@@ -551,6 +559,26 @@ def build(formula) -> dict:
             groups.append({"dtype": dtype_name, "law": f"{formula.id}:{law_name}", "type": _group_type(tests),
                            "tests": [_ordered(t) for t in tests]})
     return _header(formula, groups, tc)
+
+
+def _exact_part(formula, origin, case, dtype, key, memo) -> dict | None:
+    """A valid test of the case, before the Erratum flag: its expected values, tolerances, flags
+    (exact functions of the case); None when the case lies outside the formula's domain."""
+    from cgconform.properties.accuracy import exact_inputs
+    from cgconform.properties.law import OutOfDomain
+
+    mkey = [formula.id, dtype.name, origin, key]
+    hit = memo.get("valid-test", mkey) if memo is not None else None
+    if hit is not None:
+        return hit["test"]
+    try:
+        ex = exact_inputs(formula, case)
+        test = _valid_test(formula, origin, case, ex, dtype) if _in_domain(formula, ex, dtype) else None
+    except OutOfDomain:
+        test = None
+    if memo is not None:
+        memo.put("valid-test", mkey, {"test": test})
+    return test
 
 
 def _in_domain(formula, ex, dtype) -> bool:
@@ -582,7 +610,7 @@ def _ordered(t: dict) -> dict:
 def _valid_test(formula, origin, case, ex, dtype) -> dict:
     from cgconform.properties.accuracy import answers
 
-    ans = answers(formula, ex, dtype)
+    ans = answers(formula, ex, dtype, settle=True)  # exact zeros written as zeros, not mpmath's noise
     members = _members_json(formula, ans, ex, dtype)
     eq = ans["equivalence"]
     if eq == "any-of" and len(members) == 1:
@@ -683,20 +711,31 @@ def write(doc: dict, path: Path) -> None:
     path.write_text("\n".join(lines) + "\n")
 
 
-def export(out: Path, ids=None, progress=None) -> list[Path]:
+def export(out: Path, ids=None, progress=None, memo_dir=None) -> list[Path]:
+    """vectors/<ID>.json for every spec ID (or ``ids``) and schema.json, in ``out``. ``memo_dir``: a
+    folder for crosscheck.memo, where the exact part of every test is kept for the next export
+    (a second export with the same code then redoes only what floating point computes: the draws
+    and the seed's literal versions)."""
     from cgconform.spec import all_formulas
+
+    from .memo import Memo
 
     out.mkdir(parents=True, exist_ok=True)
     (out / "schema.json").write_text(json.dumps(SCHEMA, indent=1) + "\n")
     paths = []
     formulas = [f for f in all_formulas() if not ids or f.id in ids]
-    for i, f in enumerate(formulas):
-        if progress:
-            progress(i, len(formulas), f.id)
-        p = out / f"{f.id}.json"
-        with np.errstate(all="ignore"):  # the regime flags take norms of huge inputs
-            write(build(f), p)
-        paths.append(p)
+    memo = Memo(memo_dir) if memo_dir else None
+    try:
+        for i, f in enumerate(formulas):
+            if progress:
+                progress(i, len(formulas), f.id)
+            p = out / f"{f.id}.json"
+            with np.errstate(all="ignore"):  # the regime flags take norms of huge inputs
+                write(build(f, memo), p)
+            paths.append(p)
+    finally:
+        if memo is not None:
+            memo.close()
     return paths
 
 

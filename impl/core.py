@@ -3,6 +3,8 @@ the bad-input rules (DESIGN.md: raise ``DomainError`` naming the argument and th
 jit/tracing, where raising is impossible, answer NaN instead)."""
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import functools
 import inspect
 from typing import Callable
@@ -10,6 +12,7 @@ from typing import Callable
 import array_api_compat
 import numpy as np
 
+from cgconform.spec import crmath
 from cgconform.spec.errors import DomainError
 
 IMPLS: dict[str, Callable] = {}
@@ -90,7 +93,63 @@ def _finite_inputs(formula_id: str, bound: dict, result):
 
 
 def namespace(*arrays):
-    return array_api_compat.array_namespace(*arrays)
+    xp = array_api_compat.array_namespace(*arrays)
+    if _CORRECTLY_ROUNDED.get() and array_api_compat.is_numpy_namespace(xp):
+        return _CR_NUMPY
+    return xp
+
+
+# --- numpy with correctly rounded elementary functions ------------------------------------------
+#
+# impl on numpy takes sin, cos, tan, atan2 and linalg.inv from numpy, whose results differ in the
+# last bit from one CPU to another (SIMD code paths, LAPACK kernels); +, -, *, /, sqrt and the
+# reductions impl uses are IEEE operations in a fixed order and do not. Under
+# ``correctly_rounded()`` those few come from spec.crmath instead, and impl on numpy gives the
+# same bits on every machine. The vectors export runs the seed's literal versions (planted bugs,
+# partly built from impl) so, to decide which tests carry the Erratum flag.
+
+_CORRECTLY_ROUNDED = contextvars.ContextVar("cgconform_correctly_rounded", default=False)
+
+
+def _numpy_namespace():
+    return array_api_compat.array_namespace(np.empty(0))
+
+
+class _CRLinalg:
+    def __getattr__(self, name):
+        return getattr(_numpy_namespace().linalg, name)
+
+    inv = staticmethod(crmath.inv)
+
+
+class _CRNumpy:
+    """array_api_compat's numpy namespace, but for the elementary functions (spec.crmath)."""
+
+    linalg = _CRLinalg()
+
+    def __getattr__(self, name):
+        return getattr(_numpy_namespace(), name)
+
+
+def _elementary(fn):
+    return staticmethod(lambda *args: np.asarray(fn(*args), dtype=np.result_type(*args)))
+
+
+for _name in ("sin", "cos", "tan", "asin", "acos", "atan", "atan2", "exp", "log"):
+    setattr(_CRNumpy, _name, _elementary(getattr(crmath, _name)))
+
+_CR_NUMPY = _CRNumpy()
+
+
+@contextlib.contextmanager
+def correctly_rounded():
+    """impl on numpy, within the block, with correctly rounded elementary functions: the same bits
+    on every machine (slower: each element goes through mpmath)."""
+    token = _CORRECTLY_ROUNDED.set(True)
+    try:
+        yield
+    finally:
+        _CORRECTLY_ROUNDED.reset(token)
 
 
 def asarrays(**named):
@@ -98,7 +157,7 @@ def asarrays(**named):
     arrays' namespace, with their floating dtype; numpy float64 when nothing is an array).
     Returns (xp, list of floating arrays) with one common floating dtype."""
     given = {k: x for k, x in named.items() if _is_array(x)}
-    xp = namespace(*given.values()) if given else array_api_compat.array_namespace(np.empty(0))
+    xp = namespace(*given.values()) if given else namespace(np.empty(0))
     floats = [x.dtype for x in given.values() if xp.isdtype(x.dtype, "real floating")]
     default = xp.result_type(*floats) if floats else xp.float64
     out = []

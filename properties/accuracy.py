@@ -50,7 +50,7 @@ def cached(kind: str, formula: Formula, dtype, ex: dict, compute):
     asks for it in its domain test, its bound and its measure, at 60 digits each time. The values
     are immutable (Fractions, mpf, in lists nobody mutates); the cache is bounded."""
     try:
-        key = (kind, formula.id, str(dtype), tuple((k, _frozen(v)) for k, v in sorted(ex.items())))
+        key = (kind, formula.id, str(dtype), X.MP.prec, tuple((k, _frozen(v)) for k, v in sorted(ex.items())))
         hash(key)
     except TypeError:
         return compute()
@@ -77,12 +77,16 @@ def bound_of(formula: Formula, dtype, scale, flush: bool = False, eta_factor=1) 
                               + X.MP.mpf(X.eta(dtype, flush)) * X.to_mp(eta_factor))
 
 
-def component_bounds(formula: Formula, ex: dict, dtype, flush: bool = False) -> list:
+def component_bounds(formula: Formula, ex: dict, dtype, flush: bool = False, settle: bool = False) -> list:
     """The spec's bound for every output component at exact inputs ``ex`` (mpf list): the one
-    place where laws get the bounds they compose."""
+    place where laws get the bounds they compose. ``settle``: the scales' exact zeros made exact
+    (spec.exact.settled; the vectors export writes tolerances so)."""
     tol = formula.tolerance
-    scales = flat(scale_of(formula, ex))
-    etas = flat(tol.eta_scale(**ex)) if tol.eta_scale is not None else [1]
+
+    def scales_and_etas():
+        return flat(scale_of(formula, ex)), flat(tol.eta_scale(**ex)) if tol.eta_scale is not None else [1]
+
+    scales, etas = X.settled(scales_and_etas) if settle else scales_and_etas()
     n = max(len(scales), len(etas), len(flat(oracle_of(formula, dtype, ex))))
     scales = scales * n if len(scales) == 1 else scales
     etas = etas * n if len(etas) == 1 else etas
@@ -213,23 +217,44 @@ def answer_set(formula_id: str):
     return deco
 
 
-def answers(formula: Formula, ex: dict, dtype) -> dict:
+def answers(formula: Formula, ex: dict, dtype, settle: bool = False) -> dict:
     """The right answers at exact inputs ``ex``: the ID's own answer set where it has one; else the
     oracle's answer and, for a near-unit input, the normalised reading's (UNIT_READINGS), as
     ``measure`` accepts; "either" where an exact output has components either value of which is
-    right (None in the oracle's answer)."""
+    right (None in the oracle's answer). ``settle``: exact zeros made exact (spec.exact.settled;
+    the vectors export writes its expected values so), the domain decided at the oracle's precision."""
     fn = ANSWER_SETS.get(formula.id)
     if fn is not None:
-        return fn(ex, dtype)
-    want = oracle_of(formula, dtype, ex)
+        return X.settled(lambda: fn(ex, dtype)) if settle else fn(ex, dtype)
+
+    def value(read):  # the oracle's answer for the reading read() of the inputs
+        return X.settled(lambda: oracle_of(formula, dtype, read())) if settle else oracle_of(formula, dtype, read())
+
+    want = value(lambda: ex)
     if formula.exact_output:
         return {"equivalence": "either" if None in flat(want) else "none", "members": [want]}
     alt = _normalised(formula, ex)
     if alt is not None and in_domain(formula, alt, dtype):
-        other = oracle_of(formula, dtype, alt)
-        if flat(other) != flat(want):
+        other = value(lambda: _normalised(formula, ex))
+        if not _same(flat(other), flat(want)):
             return {"equivalence": "any-of", "members": [want, other]}
     return {"equivalence": "none", "members": [want]}
+
+
+def _same(a: list, b: list) -> bool:
+    """Equal to 2^-100 (relative): two readings that give one answer are one member. Closer members
+    would round to the same float in any dtype; a bound fixed at half the oracle's 200 bits, not
+    the working precision, keeps the set the same at every precision (spec.exact.settled uses two)."""
+    tol = X.MP.mpf(2) ** -(X.PREC_BITS // 2)
+    for x, y in zip(a, b):
+        if isinstance(x, bool) or isinstance(y, bool) or x is None or y is None:
+            if x != y:
+                return False
+            continue
+        x, y = as_mp(x), as_mp(y)
+        if abs(x - y) > tol * max(abs(x), abs(y)):
+            return False
+    return len(a) == len(b)
 
 
 def call_in_domain(target, formula: Formula, case: dict):

@@ -18,6 +18,7 @@ import numpy as np
 from hypothesis import strategies as st
 
 from cgconform.spec import axis_angle as S
+from cgconform.spec import crmath as cr
 from cgconform.spec import exact as EX
 from cgconform.spec import get
 from cgconform.spec import quaternions as SQ
@@ -133,7 +134,8 @@ def rotation_vectors(dtype):
 def _rodrigues64(a, t):
     a = np.asarray(a, dtype=np.float64)
     K = np.array([[0, -a[2], a[1]], [a[2], 0, -a[0]], [-a[1], a[0], 0]])
-    return np.eye(3) + math.sin(t) * K + 2 * math.sin(t / 2) ** 2 * (K @ K)
+    h = cr.sin(t / 2)
+    return np.eye(3) + cr.sin(t) * K + 2 * (h * h) * cr.matmul(K, K)
 
 
 def aa_rotations(dtype):
@@ -149,8 +151,7 @@ def aa_unit_quaternions(dtype):
     """Chapter 8's unit quaternions (w near 0, the special ones, generic) and near the identity:
     [1, v] with |v| from 1e-4 down to subnormal (normalised in float64, rounded)."""
     def near_id(a, e, s):
-        q = np.concatenate([[s], np.asarray(a, dtype=np.float64) * 2.0 ** -e])
-        return cast(dtype, q / np.linalg.norm(q))
+        return cr.unit(np.concatenate([[s], np.asarray(a, dtype=np.float64) * 2.0 ** -e]), dtype)
 
     ident = st.builds(near_id, unit_vectors(np.float64), st.integers(12, 1060), st.sampled_from([1.0, -1.0]))
     return st.one_of(_unit_quaternions(dtype), ident).filter(lambda q: np.all(np.isfinite(q)))
@@ -163,8 +164,7 @@ def axis_pairs(dtype):
     u = unit_vectors(np.float64)
 
     def unit(v):
-        v = np.asarray(v, dtype=np.float64)
-        return cast(dtype, v / np.linalg.norm(v))
+        return cr.unit(np.asarray(v, dtype=np.float64), dtype)
 
     def near(a, d, k, sign):
         return (unit(a), unit(sign * (np.asarray(a) + np.asarray(d) * 2.0 ** -k)))
@@ -538,7 +538,7 @@ def _rv_diagram(target, c):
 
 def _ball_cases(dtype):
     """Rotation vectors inside the canonical ball |r| <= pi."""
-    return _rv_cases(dtype).filter(lambda c: float(np.linalg.norm(c["r"].astype(np.float64))) <= PI)
+    return _rv_cases(dtype).filter(lambda c: cr.norm(c["r"].astype(np.float64)) <= PI)
 
 
 def _log_factor(theta):
@@ -552,7 +552,7 @@ def _log_factor(theta):
      "bound at the computed R plus the log map's stretch (theta/2)/sin(theta/2) <= pi/2 times the geodesic "
      "angle between the polar factor of the computed R and R(r) (<= 2 asin(|2 B|_F / (2 sqrt 2)), B "
      "to_matrix's bound)", fixed=lambda dtype: [c for c in _rv_fixed(dtype)
-                                                if np.linalg.norm(c["r"].astype(np.float64)) <= PI])
+                                                if cr.norm(c["r"].astype(np.float64)) <= PI])
 def _rv_round_trip(target, c):
     skip_if_flushed(target, c)
     dt = dtype_of(c)
@@ -586,7 +586,7 @@ def _q_stretch(theta):
 @law("round_trip", ("rotvec.to_quat", "rotvec.from_quat"), _ball_cases,
      "rotvec -> quat -> rotvec gives r back for |r| <= pi (either representative at pi): from_quat's bound at "
      "the computed q plus 2 (1 + theta/sin(theta/2)) |to_quat's bound|_2 (r's stretch under a perturbation of "
-     "q)", fixed=lambda dtype: [c for c in _rv_fixed(dtype) if np.linalg.norm(c["r"].astype(np.float64)) <= PI])
+     "q)", fixed=lambda dtype: [c for c in _rv_fixed(dtype) if cr.norm(c["r"].astype(np.float64)) <= PI])
 def _tq_round_trip(target, c):
     skip_if_flushed(target, c)
     dt = dtype_of(c)

@@ -22,6 +22,7 @@ import math
 import numpy as np
 from hypothesis import strategies as st
 
+from cgconform.spec import crmath as cr
 from cgconform.spec import exact as X
 from cgconform.spec.formula import get
 
@@ -161,8 +162,7 @@ def near_lock_angles(seq, dtype, k: int, j: int, a=0.3, c=-1.2):
 def _near_lock_quat(seq, dtype, k, j):
     """A float64 unit quaternion of the rotation with near-lock angles (for starts other than Euler)."""
     ang = X.fractions_of(near_lock_angles(seq, dtype, k, j).astype(np.float64))
-    q = np.asarray([float(x) for x in get("euler.to_quat").oracle(angles=ang, seq=seq)])
-    return q / np.linalg.norm(q)
+    return cr.unit([float(x) for x in get("euler.to_quat").oracle(angles=ang, seq=seq)])
 
 
 def _run_path(target, path, x, seq):
@@ -218,7 +218,7 @@ def _strategy(start):
     return strat
 
 
-_FIXED_QUATS = [[1.0, 0, 0, 0], [0.0, 1.0, 0, 0], [0.0, 0.6, 0.0, 0.8], [math.cos(0.5e-7), 0, math.sin(0.5e-7), 0],
+_FIXED_QUATS = [[1.0, 0, 0, 0], [0.0, 1.0, 0, 0], [0.0, 0.6, 0.0, 0.8], [cr.cos(0.5e-7), 0, cr.sin(0.5e-7), 0],
                 [1e-9, 0.48, 0.6, 0.64], [0.3, -0.5, 0.7, -0.4]]
 
 
@@ -230,7 +230,7 @@ def _fixed(start):
         seqs, out = _seqs(), []
         for i, (path, ref) in enumerate(diagrams(start)):
             q = np.asarray(_FIXED_QUATS[i % len(_FIXED_QUATS)], dtype=np.float64)
-            out.append(_case(start, dtype, q / np.linalg.norm(q), seqs[i % len(seqs)], i))
+            out.append(_case(start, dtype, cr.unit(q), seqs[i % len(seqs)], i))
         if start == "euler":
             n = len(diagrams(start))
             for j, s in enumerate(seqs):

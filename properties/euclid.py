@@ -8,6 +8,7 @@ from fractions import Fraction
 import numpy as np
 from hypothesis import strategies as st
 
+from cgconform.spec import crmath as cr
 from cgconform.spec import exact as X
 from cgconform.spec import get
 
@@ -89,8 +90,8 @@ def _dot_geometric(target, c):
     # dot: c u S; each norm: c u relative; the angle: c u (1 + a) absolute, so cos moves by
     # |sin a| c u (1 + a); the products in float64 here: 2 * 2^-53 relative.
     bound = (C("euclid.dot") * (u * S + eta) + 3 * eta +
-             NN * (2 * C("euclid.norm") * u + C("euclid.angle") * u * (1 + al) * abs(math.sin(al)) + 2 ** -51))
-    return _check(abs(float(d) - NN * math.cos(al)), bound, "P . Q vs |P||Q| cos a")
+             NN * (2 * C("euclid.norm") * u + C("euclid.angle") * u * (1 + al) * abs(cr.sin(al)) + 2 ** -51))
+    return _check(abs(float(d) - NN * cr.cos(al)), bound, "P . Q vs |P||Q| cos a")
 
 
 # --- norm, distance --------------------------------------------------------------------------
@@ -403,12 +404,12 @@ def _magnitude(target, c):
     if not all(map(math.isfinite, (nR, NN))) or NN == 0 or not np.all(np.isfinite(R)):
         raise OutOfDomain("overflow or underflow")
     u, eta = X.unit_roundoff(P.dtype), eta_for(target, P.dtype)
-    s = math.hypot(*(float(x) for x in get("euclid.cross").tolerance.scale(P=X.fractions_of(P), Q=X.fractions_of(Q))))
+    s = cr.hypot(*(float(x) for x in get("euclid.cross").tolerance.scale(P=X.fractions_of(P), Q=X.fractions_of(Q))))
     if not math.isfinite(s):
         raise OutOfDomain("the products overflow")
     # |R|: c_norm u |R| + the cross's c u per component (c u |s|); right side: two norms'
     # c_norm u, sin moves by |cos a| c_angle u (1 + a); float64 products here: 2^-51 relative.
     cn = C("euclid.norm")
     bound = (cn * u * nR + C("euclid.cross") * u * s + 20 * eta +
-             NN * (2 * cn * u + C("euclid.angle") * u * (1 + al) * abs(math.cos(al)) + 2 ** -51))
-    return _check(abs(nR - NN * math.sin(al)), bound, "|P x Q| vs |P||Q| sin a")
+             NN * (2 * cn * u + C("euclid.angle") * u * (1 + al) * abs(cr.cos(al)) + 2 ** -51))
+    return _check(abs(nR - NN * cr.sin(al)), bound, "|P x Q| vs |P||Q| sin a")

@@ -20,6 +20,7 @@ import math
 import numpy as np
 from hypothesis import strategies as st
 
+from cgconform.spec import crmath as cr
 from cgconform.spec import euler as S
 from cgconform.spec import get
 from cgconform.spec import quaternions as SQ
@@ -83,7 +84,7 @@ def _np_matrix(angles, seq, lock=None):
     the middle factor is the exact lock rotation (a signed permutation: R_j(+-pi/2), I or R_j(pi)) times
     R_j(angles[1]): exactly locked for angles[1] = 0, and |sin| of it from the lock otherwise."""
     def R(ax, t):
-        c, s = math.cos(t), math.sin(t)
+        c, s = cr.cos(t), cr.sin(t)
         n = "xyz".index(ax)
         i, j = (n + 1) % 3, (n + 2) % 3
         M = np.eye(3)
@@ -101,8 +102,8 @@ def _np_matrix(angles, seq, lock=None):
         cs = {(0, True): (0.0, 1.0), (1, True): (0.0, -1.0), (0, False): (1.0, 0.0), (1, False): (-1.0, 0.0)}
         c, s = cs[(lock, S.is_tait_bryan(seq))]
         L[i, i], L[i, j], L[j, i], L[j, j] = c, -s, s, c
-        mid = L @ mid
-    return R(*f[0]) @ mid @ R(*f[2])
+        mid = cr.matmul(L, mid)
+    return cr.matmul(cr.matmul(R(*f[0]), mid), R(*f[2]))
 
 
 def _noisy(dtype, M, t):
@@ -111,7 +112,7 @@ def _noisy(dtype, M, t):
     that LOCK_TOL and GEO_C must cover)."""
     M = cast(dtype, M)
     G = cast(dtype, _np_matrix([t, 2 * t, -t], "XYZ"))
-    return (M @ G) @ G.T
+    return cr.ieee_matmul(cr.ieee_matmul(M, G), G.T)
 
 
 # --- strategies ---------------------------------------------------------------------------------
@@ -628,7 +629,7 @@ def quats(dtype):
 def _np_quat(angles, seq):
     def qm(p, q):
         w1, v1, w2, v2 = p[0], p[1:], q[0], q[1:]
-        return np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
+        return np.concatenate([[w1 * w2 - cr.dot(v1, v2)], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
 
     f = list(zip(seq.lower(), angles))
     if seq.islower():
@@ -636,9 +637,9 @@ def _np_quat(angles, seq):
     out = np.array([1.0, 0, 0, 0])
     for ax, t in f:
         q = np.zeros(4)
-        q[0], q[1 + "xyz".index(ax)] = math.cos(t / 2), math.sin(t / 2)
+        q[0], q[1 + "xyz".index(ax)] = cr.cos(t / 2), cr.sin(t / 2)
         out = qm(out, q)
-    return out / np.linalg.norm(out)
+    return cr.unit(out)
 
 
 def _fixed_quats(dtype):
@@ -764,14 +765,14 @@ def _lock_quat(a, seq, lock):
     for Tait-Bryan: equal magnitudes stay equal, so the rotation of q / |q| is exactly locked."""
     i, j, k, intrinsic = S.axes_of(seq)
     first = np.zeros(4)
-    first[0], first[1 + i] = math.cos(a / 2), math.sin(a / 2)
+    first[0], first[1 + i] = cr.cos(a / 2), cr.sin(a / 2)
     mid = np.zeros(4)
     if S.is_tait_bryan(seq):
         mid[0], mid[1 + j] = 1.0, (1.0 if lock == 0 else -1.0)
     else:
         mid[0 if lock == 0 else 1 + j] = 1.0
     w1, v1, w2, v2 = (first[0], first[1:], mid[0], mid[1:]) if intrinsic else (mid[0], mid[1:], first[0], first[1:])
-    q = np.concatenate([[w1 * w2 - v1 @ v2], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
+    q = np.concatenate([[w1 * w2 - cr.dot(v1, v2)], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
     return q * math.sqrt(0.5) if S.is_tait_bryan(seq) else q
 
 

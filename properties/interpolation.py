@@ -23,6 +23,7 @@ from fractions import Fraction
 import numpy as np
 from hypothesis import strategies as st
 
+from cgconform.spec import crmath as cr
 from cgconform.spec import get
 from cgconform.spec import interpolation as S
 from cgconform.spec.exact import MP, to_fraction, to_mp, unit_roundoff
@@ -120,7 +121,7 @@ def quat_pairs(dtype):
     antipodal (4D angles 2^-k, k up to 60: 1e-8, 1e-18 and below the dtype's resolution), exactly
     perpendicular (q1 . q2 = 0: the tie), nearly perpendicular on either side, and q1 . q2 < 0."""
     uq = unit_quaternions(dtype)
-    dirs = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 1e-3)
+    dirs = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(lambda v: cr.norm(v) > 1e-3)
     k = st.integers(3, 60).map(lambda e: 2.0 ** -e)
     sign = st.sampled_from((1.0, -1.0))
     independent = st.tuples(uq, uq)
@@ -130,7 +131,7 @@ def quat_pairs(dtype):
     perp = st.builds(lambda q, s: (q, s * _perp(q, dtype)), uq, sign)
     near_perp = st.builds(lambda q, e, s: (q, _unit(np.asarray(_perp(q, np.float64)) + s * e * np.asarray(q, float),
                                                     dtype)), uq, k, sign)
-    negative = st.tuples(uq, uq).map(lambda p: (p[0], p[1] if np.dot(p[0], p[1]) < 0 else -p[1]))
+    negative = st.tuples(uq, uq).map(lambda p: (p[0], p[1] if cr.dot(p[0], p[1]) < 0 else -p[1]))
     return st.one_of(independent, equal, negated, near, perp, near_perp, negative).filter(
         lambda p: np.all(np.isfinite(p[0])) and np.all(np.isfinite(p[1])))
 
@@ -151,19 +152,19 @@ def _at_angle(q, r, phi, dtype):
     at 4D angle phi from q (to the dtype's rounding)."""
     q = np.asarray(q, dtype=np.float64)
     e = np.asarray(r, dtype=np.float64)
-    e = e - np.dot(e, q) * q
-    if np.linalg.norm(e) < 1e-6:  # r (nearly) along q: any direction orthogonal to q
+    e = e - cr.dot(e, q) * q
+    if cr.norm(e) < 1e-6:  # r (nearly) along q: any direction orthogonal to q
         e = np.asarray(_perp(q, np.float64), dtype=np.float64)
-    e /= np.linalg.norm(e)
-    return _unit(math.cos(phi) * q + math.sin(phi) * e, dtype)
+    e = e / cr.norm(e)
+    return _unit(cr.cos(phi) * q + cr.sin(phi) * e, dtype)
 
 
 def moderate_pairs(dtype):
     """Pairs at a log-uniform 4D angle in [1e-6, 0.2] (either sign of q2): the small-to-moderate angles
     where engines switch to nlerp ('q1 . q2 > 0.9995', an angle below 0.032) and where a series or
     threshold branch is wrong by 1e-8 .. 1e-16."""
-    dirs = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 1e-3)
-    phi = st.floats(math.log(1e-6), math.log(0.2)).map(math.exp)
+    dirs = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(lambda v: cr.norm(v) > 1e-3)
+    phi = st.floats(cr.log(1e-6), cr.log(0.2)).map(cr.exp)
     sign = st.sampled_from((1.0, -1.0))
     return st.builds(lambda q, r, f, s: (q, s * _at_angle(q, r, f, dtype)), unit_quaternions(dtype), dirs, phi, sign)
 
@@ -671,7 +672,7 @@ def _triples(dtype):
     """(q_prev, q, q_next): independent, neighbours within a small turn of q (an animation's keys), on
     one great circle equally spaced, with a repeated key, and with q_next negated."""
     uq = unit_quaternions(dtype)
-    dirs = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 1e-3)
+    dirs = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(lambda v: cr.norm(v) > 1e-3)
     k = st.integers(1, 40).map(lambda e: 2.0 ** -e)
     independent = st.tuples(uq, uq, uq)
     near = st.builds(lambda q, r1, r2, e: (_tilted(q, r1, e, dtype), q, _tilted(q, r2, e, dtype)), uq, dirs, dirs, k)
@@ -679,9 +680,9 @@ def _triples(dtype):
     def circle(q, r, t):
         q = np.asarray(q, dtype=np.float64)
         e = np.asarray(r, dtype=np.float64)
-        e = e - np.dot(e, q) * q
-        e /= np.linalg.norm(e)
-        return tuple(_unit(math.cos(s) * q + math.sin(s) * e, dtype) for s in (-t, 0.0, t))
+        e = e - cr.dot(e, q) * q
+        e = e / cr.norm(e)
+        return tuple(_unit(cr.cos(s) * q + cr.sin(s) * e, dtype) for s in (-t, 0.0, t))
 
     great = st.builds(circle, uq.map(lambda q: q.astype(np.float64)), dirs, st.floats(1e-3, 1.2))
     repeated = st.tuples(uq, uq).map(lambda ab: (ab[0], ab[0], ab[1]))
@@ -749,8 +750,8 @@ def _controls_c1(target, c):
 def _circle_keys(dtype):
     """Four keys k_j = cos(j t) q + sin(j t) e equally spaced on one great circle (float64, then rounded),
     4D spacing t log-uniform in [1e-4, 1.2] (the seed's example: 0.4), and u well inside (0, 1)."""
-    dirs = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 1e-3)
-    t = st.one_of(st.just(0.4), st.floats(math.log(1e-4), math.log(1.2)).map(math.exp))
+    dirs = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(lambda v: cr.norm(v) > 1e-3)
+    t = st.one_of(st.just(0.4), st.floats(cr.log(1e-4), cr.log(1.2)).map(cr.exp))
 
     def keys(q, r, t):
         return np.stack([_at_angle(q, r, j * t, dtype) if j else cast(dtype, q) for j in range(4)]).astype(dtype)
@@ -807,7 +808,7 @@ def _sph_cases(dtype):
     keys (rounded; see _segment), and a small curve at a log-uniform 4D angle in [1e-6, 0.2] with controls
     near its chord; the last two also with u well inside (0, 1)."""
     uq = unit_quaternions(dtype)
-    dirs = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 1e-3)
+    dirs = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(lambda v: cr.norm(v) > 1e-3)
     k = st.integers(2, 40).map(lambda e: 2.0 ** -e)
     independent = st.tuples(uq, uq, uq, uq)
     near = st.builds(lambda q, r1, r2, r3, e: (q, _tilted(q, r1, e, dtype), _tilted(q, r2, e, dtype),
@@ -817,15 +818,15 @@ def _sph_cases(dtype):
     def circle(q, r, t, s):
         q = np.asarray(q, dtype=np.float64)
         e = np.asarray(r, dtype=np.float64)
-        e = e - np.dot(e, q) * q
-        e /= np.linalg.norm(e)
-        return tuple(_unit(math.cos(x) * q + math.sin(x) * e, dtype) for x in (0.0, s[0] * t, s[1] * t, t))
+        e = e - cr.dot(e, q) * q
+        e = e / cr.norm(e)
+        return tuple(_unit(cr.cos(x) * q + cr.sin(x) * e, dtype) for x in (0.0, s[0] * t, s[1] * t, t))
 
     collinear = st.builds(circle, uq, dirs, st.floats(1e-3, 1.5), st.sampled_from([(1 / 3, 2 / 3), (0.5, 0.5),
                                                                                    (0.1, 0.9), (0.0, 1.0)]))
     # a segment of an animation: keys k0..k3 (independent, or within a log-uniform 4D angle in [1e-6, 0.5]
     # of one another, either sign), a from the spec's controls at k1, b from those at k2 (rounded)
-    phi = st.floats(math.log(1e-6), math.log(0.5)).map(math.exp)
+    phi = st.floats(cr.log(1e-6), cr.log(0.5)).map(cr.exp)
     near_keys = st.builds(lambda q, rs, f, s: (_at_angle(q, rs[0], f, dtype), q, s * _at_angle(q, rs[1], f, dtype),
                                                s * _at_angle(q, rs[2], 2 * f, dtype)),
                           uq, st.lists(dirs, min_size=3, max_size=3), phi, st.sampled_from((1.0, -1.0)))
@@ -833,7 +834,7 @@ def _sph_cases(dtype):
         lambda t: t is not None)
     moderate = st.builds(lambda pq, r1, r2: (pq[0], _at_angle(pq[0], r1, 0.4 * _angle(pq[0], pq[1]), dtype),
                                              _at_angle(pq[1], r2, 0.4 * _angle(pq[0], pq[1]), dtype), pq[1]),
-                         moderate_pairs(dtype).map(lambda pq: (pq[0], pq[1] if np.dot(pq[0], pq[1]) > 0 else -pq[1])),
+                         moderate_pairs(dtype).map(lambda pq: (pq[0], pq[1] if cr.dot(pq[0], pq[1]) > 0 else -pq[1])),
                          dirs, dirs)
     parts = st.one_of(independent, near, equal, collinear, ctrl).filter(lambda t: all(np.all(np.isfinite(x)) for x in t))
     make = lambda t, u: {"q0": t[0], "a": t[1], "b": t[2], "q1": t[3], "u": u}  # noqa: E731
@@ -851,7 +852,7 @@ def _segment(keys, dtype):
     except (ZeroDivisionError, ValueError):
         return None
     a, b = (cast(dtype, [float(x) for x in v]) for v in (a, b))
-    if not all(np.isfinite(v).all() and abs(np.linalg.norm(v.astype(np.float64)) - 1) < 1e-3 for v in (a, b)):
+    if not all(np.isfinite(v).all() and abs(cr.norm(v.astype(np.float64)) - 1) < 1e-3 for v in (a, b)):
         return None
     return (keys[1], a, b, keys[2])
 

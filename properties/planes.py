@@ -12,6 +12,7 @@ import math
 import numpy as np
 from hypothesis import strategies as st
 
+from cgconform.spec import crmath as cr
 from cgconform.spec import exact as EX
 from cgconform.spec import get
 from cgconform.spec.errors import DomainError
@@ -64,7 +65,7 @@ def _scalar(x, dtype):
 def _non_unit(dtype):
     """Vectors clearly not unit: ||n| - 1| >= 64u (impl's check rejects beyond ~12u), zero,
     scaled unit vectors (2, 1/2, 1 +- 2^-j) and generic vectors."""
-    p = -int(np.log2(unit_roundoff(dtype)))
+    p = EX.fmt(dtype)[0]  # 53, 24: -log2 u
     u = unit_roundoff(dtype)
     factor = st.one_of(st.sampled_from([0.0, 2.0, 0.5, -3.0, 1e3, 1e-3]),
                        st.integers(2, p - 7).flatmap(lambda j: st.sampled_from([1 + 2.0 ** -j, 1 - 2.0 ** -j])))
@@ -72,7 +73,7 @@ def _non_unit(dtype):
 
     def far(v):
         with np.errstate(all="ignore"):
-            return np.all(np.isfinite(v)) and not abs(float(np.linalg.norm(v.astype(np.float64))) - 1) < 64 * u
+            return np.all(np.isfinite(v)) and not abs(cr.norm(v.astype(np.float64)) - 1) < 64 * u
 
     return st.one_of(scaled, V(dtype)).filter(far)
 
@@ -105,7 +106,7 @@ def _diagonal_units(dtype):
     but within a factor 2 of each other."""
     def unit(signs, order, d):
         v = np.asarray(signs) * (1 + np.array([0.0, 0.125, 0.25])[list(order)] + 0.1 * np.asarray(d))
-        return cast(dtype, v / np.linalg.norm(v))
+        return cr.unit(v, dtype)
 
     return st.builds(unit, st.tuples(*[st.sampled_from([1.0, -1.0])] * 3), st.permutations([0, 1, 2]),
                      st.lists(floats(np.float64, -0.3, 0.3), min_size=3, max_size=3))
@@ -147,7 +148,7 @@ def _near_plane(dtype):
         with np.errstate(all="ignore"):
             n64 = n.astype(np.float64)
             D = np.cross(n64, m.astype(np.float64))
-            t = sign * 2.0 ** -k * float(np.linalg.norm(D))
+            t = sign * 2.0 ** -k * cr.norm(D)
             X = cast(dtype, A.astype(np.float64) + D + t * n64)
         return {"X": X, "A": A, "n": n}
 
@@ -329,7 +330,7 @@ def _off_plane(target, c):
 
 def _explicit_cases(dtype):
     P = V(dtype, 2)
-    p = -int(np.log2(unit_roundoff(dtype)))
+    p = EX.fmt(dtype)[0]  # 53, 24: -log2 u
 
     def near_vertical(a, k, y, s):
         x = float(a[0])
@@ -391,7 +392,7 @@ def _explicit_symmetric(target, c):
 def _poly_vertices(n, orient, phase, r, cx, cy, k=1):
     j = np.arange(n)
     ang = phase + orient * 2 * np.pi * k * j / n
-    return np.stack([cx + r * np.cos(ang), cy + r * np.sin(ang)], axis=-1)
+    return np.stack([cx + r * cr.cos(ang), cy + r * cr.sin(ang)], axis=-1)
 
 
 def _scale_and_center(dtype):
@@ -441,8 +442,8 @@ def _dents(dtype):
         r = 2.0 ** e
         P = _poly_vertices(n, orient, phase, r, a * r, b * r)
         ang = phase + orient * 2 * np.pi * i / n
-        rho = r * (np.cos(2 * np.pi / n) - delta)  # inside the chord between its neighbours
-        P[i] = [a * r + rho * np.cos(ang), b * r + rho * np.sin(ang)]
+        rho = r * (cr.cos(2 * np.pi / n) - delta)  # inside the chord between its neighbours
+        P[i] = [a * r + rho * cr.cos(ang), b * r + rho * cr.sin(ang)]
         with np.errstate(all="ignore"):
             return cast(dtype, P)
 
@@ -458,7 +459,7 @@ def _pushed_midpoint(dtype):
         P = _poly_vertices(n, 1, phase, 1.0, 0.0, 0.0)
         a, b = P[i], P[(i + 1) % n]
         mid = (a + b) / 2
-        out = mid / np.linalg.norm(mid)
+        out = cr.unit(mid)
         Q = np.insert(P, i + 1, mid + sign * 2.0 ** -k * out, axis=0)
         return cast(dtype, Q)
 

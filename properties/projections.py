@@ -15,6 +15,7 @@ from fractions import Fraction
 import numpy as np
 from hypothesis import strategies as st
 
+from cgconform.spec import crmath as cr
 from cgconform.spec import exact as EX
 from cgconform.spec import get
 from cgconform.spec.exact import MP, to_fraction, to_mp, unit_roundoff, vcross, vdot, vnorm, vsub
@@ -391,11 +392,11 @@ def _look_cases(dtype):
     def near_parallel(eye, target, m, k, j, sign):
         e, t = eye.astype(np.float64), target.astype(np.float64)
         D = t - e
-        n = np.linalg.norm(D)
+        n = cr.norm(D)
         w = np.cross(D, m.astype(np.float64))
-        if n == 0 or not np.isfinite(n) or np.linalg.norm(w) == 0:
+        if n == 0 or not np.isfinite(n) or cr.norm(w) == 0:
             return None
-        up = sign * 2.0 ** j * (D / n + 2.0 ** -k * w / np.linalg.norm(w))
+        up = sign * 2.0 ** j * (D / n + 2.0 ** -k * w / cr.norm(w))
         return {"eye": eye, "target": target, "up": cast(dtype, up)}
 
     nearly = st.builds(near_parallel, mod, mod, mod, st.integers(0, p - 4), st.integers(-20, 20),
@@ -772,7 +773,7 @@ def _equals_frustum(target, c):
     dt = dtype_of(c)
     fovy, aspect, n, f = (c[k] for k in ("fovy", "aspect", "near", "far"))
     with np.errstate(all="ignore"):
-        t = np.asarray(n * np.tan(fovy.astype(np.float64) / 2).astype(dt), dtype=dt)
+        t = np.asarray(n * cr.tan(fovy.astype(np.float64) / 2).astype(dt), dtype=dt)
         r = np.asarray(t * aspect, dtype=dt)
     _finite(t, r)
     if t == 0 or r == 0:
@@ -919,11 +920,11 @@ def _pipeline(target, c):
     # the camera's own axes: side s = f x up, up u = s x f (directions only: the points are rounded)
     E, T, U = (np.asarray(c[k], dtype=np.float64) for k in ("eye", "target", "up"))
     with np.errstate(all="ignore"):
-        f = (T - E) / np.linalg.norm(T - E)
+        f = (T - E) / cr.norm(T - E)
         side = np.cross(f, U)
-        side = side / np.linalg.norm(side)
+        side = side / cr.norm(side)
         upv = np.cross(side, f)
-        L = np.linalg.norm(T - E)
+        L = cr.norm(T - E)
     for axis, comp, name in ((side, 0, "right of"), (upv, 1, "above")):
         with np.errstate(all="ignore"):
             q = (T + L / 8 * axis).astype(dt)

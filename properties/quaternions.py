@@ -16,6 +16,7 @@ from fractions import Fraction
 import numpy as np
 from hypothesis import strategies as st
 
+from cgconform.spec import crmath as cr
 from cgconform.spec import exact as EX
 from cgconform.spec import get
 from cgconform.spec import quaternions as S
@@ -67,8 +68,7 @@ def quaternions(dtype):
 
 
 def _unit(q, dtype):
-    q = np.asarray(q, dtype=np.float64)
-    return cast(dtype, q / np.linalg.norm(q))
+    return cr.unit(np.asarray(q, dtype=np.float64), dtype)
 
 
 SPECIAL = [[1.0, 0, 0, 0], [-1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, -1.0, 0, 0], [0, 0, 1.0, 0], [0, 0, -1.0, 0],
@@ -102,13 +102,13 @@ def unit_quaternions(dtype):
     ax = unit_vectors(np.float64)
 
     def from_aa(a, t):
-        return _unit(np.concatenate([[math.cos(t / 2)], math.sin(t / 2) * np.asarray(a, dtype=np.float64)]), dtype)
+        return _unit(np.concatenate([[cr.cos(t / 2)], cr.sin(t / 2) * np.asarray(a, dtype=np.float64)]), dtype)
 
     aa = st.builds(from_aa, ax, st.one_of(angles(np.float64).map(float), st.floats(-7.0, 7.0)))
     near_pi = st.builds(lambda a, k, s: _unit(np.concatenate([[s * 2.0 ** -k], np.asarray(a, np.float64)]), dtype),
                         ax, st.integers(1, 60), st.sampled_from([1.0, -1.0]))
     generic = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(
-        lambda v: np.linalg.norm(v) > 1e-3).map(lambda v: _unit(v, dtype))
+        lambda v: cr.norm(v) > 1e-3).map(lambda v: _unit(v, dtype))
     return st.one_of(special, aa, near_pi, generic).filter(lambda q: np.all(np.isfinite(q)))
 
 
@@ -128,7 +128,7 @@ def rotation_matrices(dtype):
     those of unit quaternions (rounded to the dtype): 180-degree turns about every kind of axis,
     traces near -1, the identity."""
     def tm(q):
-        w, x, y, z = np.asarray(q, dtype=np.float64) / np.linalg.norm(np.asarray(q, dtype=np.float64))
+        w, x, y, z = cr.unit(np.asarray(q, dtype=np.float64))
         R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
                       [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
                       [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])

@@ -2,13 +2,17 @@
 "Inputs that matter"): edge-biased floats (signed zeros, tiny, huge, subnormal), vectors on and
 near the coordinate axes and planes, parallel, antiparallel and perpendicular pairs.
 
-Every strategy takes the dtype and yields values exactly representable in it."""
+Every strategy takes the dtype and yields values exactly representable in it. What they compute
+on the way (norms, sines, products) is correctly rounded (spec.crmath), never numpy's or the
+platform's libm or BLAS: a derandomised draw gives the same inputs on every machine."""
 from __future__ import annotations
 
 import math
 
 import numpy as np
 from hypothesis import strategies as st
+
+from cgconform.spec import crmath as cr
 
 EDGE_VALUES = (0.0, -0.0, 1.0, -1.0, 0.5, -0.5, 2.0, 3.0, -3.0, 0.1, 1e-3, 1e3, 7.0, 1.0 / 3.0)
 
@@ -18,8 +22,9 @@ def width(dtype) -> int:
 
 
 def _exp_range(dtype):
+    """(log2 of the smallest subnormal, log2 of the largest float rounded up), from frexp (exact)."""
     fi = np.finfo(dtype)
-    return int(np.log2(fi.smallest_subnormal)), int(np.log2(fi.max))
+    return math.frexp(float(fi.smallest_subnormal))[1] - 1, math.frexp(float(fi.max))[1]
 
 
 def cast(dtype, x) -> np.ndarray:
@@ -109,10 +114,9 @@ def unit_vectors(dtype):
     """Unit vectors (rounded to the dtype): exact axes, near-axis ones, in coordinate planes,
     and generic directions."""
     def unit(v):
-        v = np.asarray(v, dtype=np.float64)
-        return cast(dtype, v / np.linalg.norm(v))
+        return cr.unit(np.asarray(v, dtype=np.float64), dtype)
 
-    direction = arrays(np.float64, (3,), floats(np.float64, -1.0, 1.0)).filter(lambda v: np.linalg.norm(v) > 1e-3)
+    direction = arrays(np.float64, (3,), floats(np.float64, -1.0, 1.0)).filter(lambda v: cr.norm(v) > 1e-3)
     axis = st.builds(lambda i, s: cast(dtype, _axis(i, s)), st.integers(0, 2), st.sampled_from((1.0, -1.0)))
     near_axis = st.builds(lambda i, d: unit(np.array(_axis(i, 1.0)) + np.array(d) * 1e-6),
                           st.integers(0, 2), st.lists(floats(np.float64, -1.0, 1.0), min_size=3, max_size=3))

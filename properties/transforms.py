@@ -16,6 +16,7 @@ from fractions import Fraction
 import numpy as np
 from hypothesis import strategies as st
 
+from cgconform.spec import crmath as cr
 from cgconform.spec import exact as EX
 from cgconform.spec import get
 from cgconform.spec import transforms as S
@@ -130,18 +131,18 @@ def _r3(dtype, angles3):
     """A float rotation: R_z(a) R_y(b) R_x(c) in float64 (cast to dtype), or a signed
     permutation (exactly orthonormal, det +1)."""
     a, b, c = angles3
-    ca, sa, cb, sb, cc, sc = math.cos(a), math.sin(a), math.cos(b), math.sin(b), math.cos(c), math.sin(c)
+    ca, sa, cb, sb, cc, sc = cr.cos(a), cr.sin(a), cr.cos(b), cr.sin(b), cr.cos(c), cr.sin(c)
     Rz = np.array([[ca, -sa, 0], [sa, ca, 0], [0, 0, 1.0]])
     Ry = np.array([[cb, 0, sb], [0, 1.0, 0], [-sb, 0, cb]])
     Rx = np.array([[1.0, 0, 0], [0, cc, -sc], [0, sc, cc]])
-    return cast(dtype, Rz @ Ry @ Rx)
+    return cast(dtype, cr.matmul(cr.matmul(Rz, Ry), Rx))
 
 
 def _signed_permutation(perm, signs):
     P = np.zeros((3, 3))
     for i, (j, s) in enumerate(zip(perm, signs)):
         P[i, j] = s
-    if np.linalg.det(P) < 0:
+    if cr.det_sign(P) < 0:
         P[0] = -P[0]
     return P
 
@@ -177,8 +178,9 @@ def matrices(dtype, affine=False):
     mod = st.lists(moderate, min_size=16, max_size=16).map(lambda v: cast(dtype, v).reshape(4, 4))
     ints = st.lists(st.integers(-5, 5), min_size=16, max_size=16).map(lambda v: cast(dtype, v).reshape(4, 4))
     pow2 = st.lists(st.integers(lo + 60, hi - 60), min_size=4, max_size=4)
-    scaled = st.builds(lambda A, e, side: cast(dtype, (np.diag([2.0 ** k for k in e]) @ A if side else
-                                                       A @ np.diag([2.0 ** k for k in e]))), mod, pow2, st.booleans())
+    # rows or columns scaled entry by entry: exact, the same bits on every CPU (a BLAS product is not)
+    scaled = st.builds(lambda A, e, side: cast(dtype, A * (np.asarray([2.0 ** k for k in e])[:, None] if side else
+                                                          np.asarray([2.0 ** k for k in e]))), mod, pow2, st.booleans())
     out = st.one_of(wide, mod, ints, scaled).filter(lambda A: np.all(np.isfinite(A)))
     if affine:
         def fix(A):
@@ -201,7 +203,9 @@ def invertible(dtype):
         st.integers(1, 40))
     eye_plus = st.lists(st.floats(-0.5, 0.5), min_size=16, max_size=16).map(
         lambda v: cast(dtype, np.eye(4) + np.reshape(v, (4, 4))))
-    rigid_scaled = st.builds(lambda M, s: cast(dtype, M @ np.diag([s[0], s[1], s[2], 1.0])), rigid(dtype),
+    # columns scaled entry by entry (exact but for under- and overflow; a BLAS product would add the
+    # zero products too, and turn -0.0 into 0.0 on some CPUs and not on others)
+    rigid_scaled = st.builds(lambda M, s: cast(dtype, M * np.asarray([s[0], s[1], s[2], 1.0])), rigid(dtype),
                              st.tuples(*[st.sampled_from([2.0 ** k for k in range(-30, 31, 6)] + [-1.0, 3.0])] * 3))
     return st.one_of(st.just(cast(dtype, wilkinson)), eye_plus, rigid_scaled, near_singular, matrices(dtype))
 

@@ -197,7 +197,7 @@ def angles_of(P, seq, lock_below=0):
 
 
 @functools.lru_cache(maxsize=8192)
-def _from_matrix_of(key, seq):
+def _from_matrix_of(key, seq, prec):  # prec: the working precision is part of the answer
     ang, s = angles_of(polar_factor([list(r) for r in key]), seq)
     return tuple(ang), s
 
@@ -208,11 +208,11 @@ def _key(R):
 
 def _from_matrix(R, seq):
     """The angles of R's orthogonal polar factor (the nearest rotation, as quat.from_matrix)."""
-    return list(_from_matrix_of(_key(R), seq)[0])
+    return list(_from_matrix_of(_key(R), seq, MP.prec)[0])
 
 
 def lock_measure_matrix(R, seq):
-    return _from_matrix_of(_key(R), seq)[1]
+    return _from_matrix_of(_key(R), seq, MP.prec)[1]
 
 
 def _angle_scale(s):
@@ -235,17 +235,17 @@ def quat_rotation(q):
 
 
 @functools.lru_cache(maxsize=8192)
-def _from_quat_of(key, seq):
+def _from_quat_of(key, seq, prec):
     ang, s = angles_of(quat_rotation(list(key)), seq)
     return tuple(ang), s
 
 
 def _from_quat(q, seq):
-    return list(_from_quat_of(tuple(to_fraction(x) for x in q), seq)[0])
+    return list(_from_quat_of(tuple(to_fraction(x) for x in q), seq, MP.prec)[0])
 
 
 def lock_measure_quat(q, seq):
-    return _from_quat_of(tuple(to_fraction(x) for x in q), seq)[1]
+    return _from_quat_of(tuple(to_fraction(x) for x in q), seq, MP.prec)[1]
 
 
 def _from_quat_scale(q, seq):

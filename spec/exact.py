@@ -8,8 +8,11 @@ from __future__ import annotations
 from fractions import Fraction
 from typing import Union
 
+import math
+
 import mpmath
 import numpy as np
+from mpmath.libmp import normalize as _normalize
 
 PREC_BITS = 200
 Exact = Union[Fraction, mpmath.mpf]
@@ -76,6 +79,10 @@ def round_to(x: Exact, dtype) -> float:
     """Round an exact value once, to nearest with ties to even, into ``dtype``; returns a Python
     float holding that dtype's value (inf on overflow, signed zero kept only for exact zero)."""
     p, emin, fmax = fmt(dtype)
+    if hasattr(x, "_mpf_"):
+        f = _round_mpf(x._mpf_, p, emin)
+        if f is not None:
+            return f
     r = to_fraction(x)
     if r == 0:
         return 0.0
@@ -94,6 +101,28 @@ def round_to(x: Exact, dtype) -> float:
     return float(v)
 
 
+def _round_mpf(v, p: int, emin: int):
+    """round_to for a finite nonzero mpf (sign, mantissa, exponent, bit count) in the normal range,
+    by mpmath's own rounding to p bits (to nearest, ties to even: what round_to does through
+    Fractions, without them); None where the result is subnormal, zero, infinite or not finite."""
+    sign, man, exp, bc = v
+    if not man or bc <= 0:
+        return None
+    if exp + bc - 1 < emin:  # subnormal: the Fraction path rounds at the fixed position
+        return None
+    _, m, e, _ = _normalize(sign, man, exp, bc, p, "n")
+    try:
+        f = math.ldexp(m, e)  # exact: m has at most p bits
+    except OverflowError:
+        return None
+    if math.isinf(f) or abs(f) > _MAX[p]:
+        return None  # beyond the dtype's largest: the Fraction path decides the overflow
+    return -f if sign else f
+
+
+_MAX = {53: float(np.finfo(np.float64).max), 24: float(np.finfo(np.float32).max)}
+
+
 def ulp(x: Exact, dtype) -> Fraction:
     """The spacing of ``dtype`` at the binade of exact value ``x`` (subnormal spacing below)."""
     p, emin, _ = fmt(dtype)
@@ -104,6 +133,25 @@ def ulp(x: Exact, dtype) -> Fraction:
     if Fraction(2) ** e > a:
         e -= 1
     return Fraction(2) ** (max(e, emin) - p + 1)
+
+
+def inverse(A):
+    """The exact inverse of a square matrix (nested lists of exact values) by Gauss-Jordan on
+    Fractions; None if A is singular."""
+    n = len(A)
+    M = [[to_fraction(x) for x in row] + [Fraction(int(i == j)) for j in range(n)] for i, row in enumerate(A)]
+    for c in range(n):
+        p = next((r for r in range(c, n) if M[r][c] != 0), None)
+        if p is None:
+            return None
+        M[c], M[p] = M[p], M[c]
+        piv = M[c][c]
+        M[c] = [x / piv for x in M[c]]
+        for r in range(n):
+            if r != c and M[r][c] != 0:
+                f = M[r][c]
+                M[r] = [x - f * y for x, y in zip(M[r], M[c])]
+    return [row[n:] for row in M]
 
 
 def fractions_of(arr) -> list:
@@ -151,3 +199,68 @@ def mp_sqrt(x) -> mpmath.mpf:
 
 def vnorm(a) -> mpmath.mpf:
     return mp_sqrt(vdot(a, a))
+
+
+# --- exact zeros through mpmath's noise --------------------------------------------------------
+
+def _leaves(v):
+    if isinstance(v, dict):
+        return [x for k in sorted(v) for x in _leaves(v[k])]
+    if isinstance(v, (list, tuple)):
+        return [x for item in v for x in _leaves(item)]
+    return [v]
+
+
+def _rebuild(v, it):
+    if isinstance(v, dict):
+        d = {k: _rebuild(v[k], it) for k in sorted(v)}  # in _leaves' order
+        return {k: d[k] for k in v}
+    if isinstance(v, (list, tuple)):
+        return type(v)(_rebuild(x, it) for x in v)
+    return next(it)
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, Fraction) or (hasattr(v, "_mpf_") and MP.isfinite(v))
+
+
+def settled(compute, bits: int = PREC_BITS):
+    """compute() (nested lists, tuples and dicts of mpf, Fractions and other leaves) with its zeros
+    exact.
+
+    mpmath at p bits returns a result that is exactly 0 (a rotation's entry that cancels, the axis
+    component of a rotation about z) as noise of about 2^-p times what cancelled, 1.6e-61 at 200
+    bits, which rounds to a nonzero float. Noise is small against the answer's largest leaf (or
+    against 1, when all are small); where no leaf is, below 2^-p/2, compute()'s answer stands.
+    Otherwise it runs again at 2p bits: a number that agrees between the two to p/2 bits is a value
+    (the 2p-bit one is kept); one that does not is noise, or a value below the working precision,
+    and is computed once more at 4p bits: noise shrinks by about 2^-2p again (written as an exact
+    0), a value stays (kept at 4p bits). Only a value below 2^-2p of what cancelled would be taken
+    for noise. Fractions are compared too: an exact oracle's are the same at every precision, but a
+    Fraction computed from rounded mpf values (a unit input read normalised) carries their noise.
+    The same bits on every machine, as all mpmath arithmetic."""
+    with MP.workprec(bits):
+        lo = compute()
+    a = _leaves(lo)
+    half = Fraction(1, 2 ** (bits // 2))
+    mags = [abs(to_fraction(x)) for x in a if _is_number(x)]
+    top = max(mags, default=Fraction(0))
+    # noise sits below 2^-p of what cancelled: only leaves small against the largest one (or all
+    # leaves, when even the largest is small) can be noise, and only their answers are computed again
+    if not any(0 < m < half * max(top, 1) for m in mags):
+        return lo
+    with MP.workprec(2 * bits):
+        mid = compute()
+    b = _leaves(mid)
+    if len(a) != len(b):
+        raise ValueError("the answer's shape depends on the working precision")
+    unsure = [i for i, (x, y) in enumerate(zip(a, b))
+              if _is_number(x) and _is_number(y) and abs(to_fraction(x) - to_fraction(y)) > half * abs(to_fraction(y))]
+    out = list(b)
+    if unsure:
+        with MP.workprec(4 * bits):
+            c = _leaves(compute())
+        for i in unsure:
+            zero = c[i] == 0 or abs(to_fraction(c[i])) <= half * abs(to_fraction(b[i]))
+            out[i] = Fraction(0) if zero else c[i]
+    return _rebuild(mid, iter(out))

@@ -449,13 +449,13 @@ def shepperd_numerators(R, m):
 
 
 @functools.lru_cache(maxsize=4096)
-def _from_matrix_of(key):
+def _from_matrix_of(key, prec):  # prec: the working precision is part of the answer
     return tuple(shepperd(polar_factor([list(row) for row in key])))
 
 
 def _from_matrix(R):
     """The quaternion of R's orthogonal polar factor (cached: the laws ask for it several times)."""
-    return list(_from_matrix_of(tuple(tuple(to_fraction(x) for x in row) for row in R)))
+    return list(_from_matrix_of(tuple(tuple(to_fraction(x) for x in row) for row in R), MP.prec))
 
 
 FROM_MATRIX_C = 7.0

@@ -12,7 +12,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from . import conventions as C
-from .exact import MP, to_fraction, to_mp, unit_roundoff
+from .exact import MP, inverse, to_fraction, to_mp, unit_roundoff
 from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register, require_finite
 
 SEC_HOMOG = "Transformations of a single point: homogeneous coordinates"
@@ -60,24 +60,6 @@ def transpose(A):
 def embed(A3, t=(Z, Z, Z)):
     """[[A3, t], [0, 0, 0, 1]]."""
     return [list(A3[0]) + [t[0]], list(A3[1]) + [t[1]], list(A3[2]) + [t[2]], [Z, Z, Z, ONE]]
-
-
-def inverse(A):
-    """The exact inverse by Gauss-Jordan on Fractions; None if A is singular."""
-    n = len(A)
-    M = [[to_fraction(x) for x in row] + [ONE if i == j else Z for j in range(n)] for i, row in enumerate(A)]
-    for c in range(n):
-        p = next((r for r in range(c, n) if M[r][c] != 0), None)
-        if p is None:
-            return None
-        M[c], M[p] = M[p], M[c]
-        piv = M[c][c]
-        M[c] = [x / piv for x in M[c]]
-        for r in range(n):
-            if r != c and M[r][c] != 0:
-                f = M[r][c]
-                M[r] = [x - f * y for x, y in zip(M[r], M[c])]
-    return [row[n:] for row in M]
 
 
 def inf_norm(A):

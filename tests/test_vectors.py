@@ -4,6 +4,7 @@ them: `vectors check`, `record`, `diff`, known deviations."""
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 from collections import Counter
@@ -124,13 +125,96 @@ def test_expected_values_are_the_oracle_correctly_rounded():
                            zip(got, want, ulp32)), (fid, t["tcId"], got, want)
 
 
-# --- reproducible ----------------------------------------------------------------------------------
+# --- reproducible, on every machine -------------------------------------------------------------------
+
+@pytest.fixture(scope="session")
+def memo_dir(tmp_path_factory):
+    """One crosscheck.memo folder for the whole run, shared by pytest-xdist's workers: the exports
+    below write the exact part of every test there, and the exports on lesser CPUs take it from
+    there (what a CPU could change, they compute afresh)."""
+    uid = os.environ.get("PYTEST_XDIST_TESTRUNUID")
+    if uid:  # the same for every worker of this run
+        import tempfile
+
+        return Path(tempfile.gettempdir()) / f"cgconform-vectors-memo-{uid}"
+    return tmp_path_factory.mktemp("vectors-memo")
+
 
 @pytest.mark.parametrize("fid", IDS)
-def test_committed_vectors_equal_a_fresh_export(tmp_path, fid):
-    V.export(tmp_path, [fid])
+def test_committed_vectors_equal_a_fresh_export(tmp_path, fid, memo_dir):
+    V.export(tmp_path, [fid], memo_dir=memo_dir)
     assert (tmp_path / f"{fid}.json").read_bytes() == (VEC / f"{fid}.json").read_bytes(), (
         f"vectors/{fid}.json is not what the spec and oracle give now: run `cgconform vectors export` and review the diff")
+
+
+def lower_cpus() -> dict:
+    """Environments that make this machine compute as a lesser CPU would: numpy's SIMD dispatch
+    levels above its baseline switched off from the top (NPY_DISABLE_CPU_FEATURES; the levels numpy
+    finds here, as `numpy.show_runtime()` lists them), with the OpenBLAS kernel, torch's vector
+    width and XLA's instruction set of a CPU at that level. On an x86-64 machine with AVX-512 that
+    is AVX2 (X86_V3: a Zen or Haswell) and the x86-64-v2 baseline (SSE4.2); without AVX-512, the
+    baseline alone."""
+    import platform
+
+    from numpy._core._multiarray_umath import __cpu_dispatch__, __cpu_features__
+
+    found = [d for d in __cpu_dispatch__ if __cpu_features__.get(d)]
+    # the settings of OpenBLAS, torch and XLA that match a level: (OPENBLAS_CORETYPE, ATEN_CPU_CAPABILITY, ISA)
+    if platform.machine() in ("x86_64", "AMD64"):
+        found = [d for d in found if d.startswith("X86_V")]  # the levels (AVX512_ICL and the like ride on X86_V4)
+        like = {"X86_V3": ("Haswell", "avx2", "AVX2"), "baseline": ("Nehalem", "default", "SSE4_2")}
+    else:
+        like = {"baseline": (None, "default", None)}
+    out = {}
+    for i in range(len(found)):  # switch off found[i:]: found[i - 1], or the baseline, is on top
+        top = found[i - 1] if i else "baseline"
+        blas, aten, isa = like.get(top, (None, None, None))
+        env = {"NPY_DISABLE_CPU_FEATURES": " ".join(found[i:]), "OPENBLAS_CORETYPE": blas, "ATEN_CPU_CAPABILITY": aten,
+               "XLA_FLAGS": isa and f"--xla_cpu_max_isa={isa}"}
+        out[top] = {k: v for k, v in env.items() if v}
+    return out
+
+
+LOWER_CPUS = lower_cpus()
+
+
+def test_this_machine_can_stand_in_for_lesser_cpus():
+    """On x86-64 there is always a level below the machine's own to simulate (AVX2 has been
+    everywhere since 2015; x86-64-v2 is numpy's baseline), so the byte-equality test below is never
+    vacuous there; with AVX-512, as on the developers' machine, two."""
+    import platform
+
+    if platform.machine() not in ("x86_64", "AMD64"):
+        pytest.skip(f"numpy's levels on {platform.machine()} are not mapped to other libraries' settings here")
+    if not LOWER_CPUS and os.environ.get("NPY_DISABLE_CPU_FEATURES"):
+        pytest.skip(f"this run is a lesser CPU already (NPY_DISABLE_CPU_FEATURES={os.environ['NPY_DISABLE_CPU_FEATURES']}):"
+                    " its own per-ID exports above are the comparison, and there is no level below it")
+    assert LOWER_CPUS and "baseline" in LOWER_CPUS, LOWER_CPUS
+
+
+@pytest.mark.parametrize("cpu", sorted(LOWER_CPUS))
+def test_export_is_byte_identical_on_a_lesser_cpu(tmp_path, cpu, memo_dir):
+    """The whole export, made as a lesser CPU would make it (numpy's SIMD level, OpenBLAS's kernel,
+    torch's and XLA's vector width: lower_cpus), is the committed vectors byte for byte. Nothing
+    between the spec and the file may depend on the CPU: inputs come from correctly rounded or exact
+    arithmetic (spec.crmath), expected values from the exact oracle, flags from exact criteria, and
+    the seed's literal versions (the Erratum flag) run with correctly rounded sin, cos, atan2, ...
+    (impl.core.correctly_rounded). Measured before that was so: 22 files differed on an AMD CPU
+    without AVX-512, and under NPY_DISABLE_CPU_FEATURES or OPENBLAS_CORETYPE here.
+
+    The exact part of each test (what mpmath and Fractions compute from the case's exact inputs)
+    comes from the memo the default-CPU exports above fill, where they have run first: that part is
+    the same bits on any CPU by construction (test_the_exact_part_uses_no_platform_arithmetic),
+    and a case drawn differently here has a key of its own, computed afresh."""
+    env = dict(os.environ, **LOWER_CPUS[cpu])
+    r = subprocess.run([sys.executable, "-m", "cgconform.crosscheck.cli", "vectors", "export", "--out", str(tmp_path),
+                        "--memo", str(memo_dir), "--quiet"], capture_output=True, text=True, cwd=ROOT, env=env,
+                       timeout=3000)
+    assert r.returncode == 0, r.stderr[-2000:]
+    made = sorted(p.name for p in tmp_path.glob("*.json"))
+    assert made == sorted(p.name for p in VEC.glob("*.json"))
+    differ = [n for n in made if (tmp_path / n).read_bytes() != (VEC / n).read_bytes()]
+    assert not differ, f"under {LOWER_CPUS[cpu]} these files differ from the committed ones: {differ}"
 
 
 def test_export_twice_in_one_process_is_byte_identical(tmp_path):
@@ -298,3 +382,50 @@ def test_known_deviations_accept_only_what_they_list(tmp_path):
     assert r.returncode == 0 and "known" in r.stdout, r.stdout
     known.write_text("{not json")
     assert cli("vectors", "check", "--target", target, *sel, "--known", known).returncode == 2
+
+
+# NumPy and math functions whose last bits depend on the CPU (SIMD code paths, libm's FMA variants,
+# OpenBLAS's kernels): +, -, *, /, sqrt, comparisons and reductions in a fixed order do not.
+PLATFORM_NUMPY = {"sin", "cos", "tan", "arcsin", "arccos", "arctan", "arctan2", "sinh", "cosh", "tanh", "arcsinh",
+                  "arccosh", "arctanh", "exp", "exp2", "expm1", "log", "log2", "log10", "log1p", "power",
+                  "float_power", "hypot", "cbrt", "dot", "vdot", "inner", "matmul", "einsum", "tensordot", "linalg",
+                  "deg2rad", "rad2deg", "degrees", "radians"}
+PLATFORM_MATH = {"sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh", "tanh", "asinh", "acosh",
+                 "atanh", "exp", "exp2", "expm1", "log", "log2", "log10", "log1p", "pow", "hypot", "cbrt", "dist",
+                 "gamma", "lgamma", "erf", "erfc"}
+
+
+def _platform_arithmetic(path: Path) -> list[str]:
+    import ast
+
+    found = []
+    for node in ast.walk(ast.parse(path.read_text())):
+        if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name):
+            mod, name = node.value.id, node.attr
+            if (mod in ("np", "numpy") and name in PLATFORM_NUMPY) or (mod == "math" and name in PLATFORM_MATH):
+                found.append(f"{path.name}:{node.lineno}: {mod}.{name}")
+        elif isinstance(node, ast.BinOp) and isinstance(node.op, ast.MatMult):
+            found.append(f"{path.name}:{node.lineno}: @ (BLAS)")
+    return sorted(found, key=lambda h: int(h.split(":")[1]))
+
+
+def test_the_exact_part_uses_no_platform_arithmetic():
+    """What decides a verdict or a vectors file, the spec (oracles, bounds, domains), the laws and
+    their strategies (properties) and the export (crosscheck/vectors.py), computes with mpmath,
+    Fractions, IEEE operations and spec.crmath's correctly rounded functions, never with a numpy or
+    libm function or a BLAS product whose bits depend on the CPU. (spec.crmath itself is where the
+    correctly rounded versions are made; the lint sees it too.) A lint, so that a new law cannot
+    bring one back unnoticed; the byte-equality test above is the proof on this machine."""
+    files = [*sorted((ROOT / "spec").glob("*.py")), *sorted((ROOT / "properties").glob("*.py")),
+             ROOT / "crosscheck" / "vectors.py", ROOT / "crosscheck" / "memo.py"]
+    found = [hit for p in files for hit in _platform_arithmetic(p)]
+    assert not found, found
+
+
+def test_the_lint_sees_platform_arithmetic(tmp_path):
+    """The lint above can fail: it finds each kind of call it forbids."""
+    p = tmp_path / "probe.py"
+    p.write_text("import math\nimport numpy as np\nx = np.arccos(0.5) + math.sin(1.0)\ny = A @ B\nz = np.linalg.norm(v)\n"
+                 "w = np.sqrt(2.0) + math.sqrt(2.0)\n")
+    hits = _platform_arithmetic(p)
+    assert [h.split(": ", 1)[1] for h in hits] == ["np.arccos", "math.sin", "@ (BLAS)", "np.linalg"]

@@ -12,7 +12,7 @@ from cgconform.impl import axis_angle as A
 from cgconform.impl import quaternions as Q
 
 from . import Planted
-from .generic import nan_swallowed
+from .generic import nan_swallowed, xp_of
 
 
 def _skew(a):
@@ -91,10 +91,7 @@ def _fm_no_sign_fix(R):
 def _unchecked(core):
     """impl's arithmetic without its checks: a reflection or a scaled matrix silently gets an answer."""
     def fn(R):
-        import array_api_compat
-
-        xp = array_api_compat.array_namespace(R)
-        out = core(xp, R)[0]
+        out = core(xp_of(R), R)[0]
         return np.asarray(out)
 
     return fn
@@ -191,21 +188,22 @@ def _ta_unchecked(q):
 # --- axis_angle.interpolate -----------------------------------------------------------------------
 
 def _interp_with(a1, theta1, a2, theta2, k, phi=None, B_unit=True, guard=True, reverse=False):
+    xp = xp_of(a1)
     c = np.cross(a1, a2)
     n = np.linalg.norm(c, axis=-1)
     d = np.sum(a1 * a2, axis=-1)
     if phi is None:
-        phi = np.arctan2(n, d)
+        phi = xp.atan2(n, d)
     if guard:
-        B = np.asarray(A._defined_perpendicular(np, a1))
+        B = np.asarray(A._defined_perpendicular(xp, a1))
         B = np.where((n > 0)[..., None], c / np.where(n > 0, n, 1)[..., None], B)
     else:
         B = c / n[..., None]
     kp = k * phi
     if B_unit:
-        Ak = np.cos(kp)[..., None] * a1 + np.sin(kp)[..., None] * np.cross(B, a1)
+        Ak = xp.cos(kp)[..., None] * a1 + xp.sin(kp)[..., None] * np.cross(B, a1)
     else:  # Rodrigues about the unnormalised B = a1 x a2, literally
-        Ak = a1 + np.sin(kp)[..., None] * np.cross(c, a1) + (1 - np.cos(kp))[..., None] * np.cross(c, np.cross(c, a1))
+        Ak = a1 + xp.sin(kp)[..., None] * np.cross(c, a1) + (1 - xp.cos(kp))[..., None] * np.cross(c, np.cross(c, a1))
     tk = (k * theta1 + (1 - k) * theta2) if reverse else ((1 - k) * theta1 + k * theta2)
     tk = np.broadcast_to(tk, Ak.shape[:-1])
     return np.concatenate([tk[..., None], Ak], -1).astype(a1.dtype)
@@ -213,7 +211,7 @@ def _interp_with(a1, theta1, a2, theta2, k, phi=None, B_unit=True, guard=True, r
 
 def _ip_seed_acos(a1, theta1, a2, theta2, k):
     d = np.sum(a1 * a2, axis=-1) / (np.linalg.norm(a1, axis=-1) * np.linalg.norm(a2, axis=-1))
-    return _interp_with(a1, theta1, a2, theta2, k, phi=np.arccos(d))  # the seed's cos^-1 (NaN past +-1)
+    return _interp_with(a1, theta1, a2, theta2, k, phi=xp_of(a1).acos(d))  # the seed's cos^-1 (NaN past +-1)
 
 
 def _ip_seed_unnormalised(a1, theta1, a2, theta2, k):

@@ -4,7 +4,7 @@ from __future__ import annotations
 import numpy as np
 
 from . import Planted
-from .generic import float32_inside, nan_swallowed
+from .generic import float32_inside, nan_swallowed, xp_of
 
 
 def _dot_2d(P, Q):
@@ -62,7 +62,7 @@ def _normalize_zero_to_zero(P):
 def _angle_seed_arccos(P, Q):
     p = P / np.sqrt(np.sum(P * P, axis=-1))[..., None]
     q = Q / np.sqrt(np.sum(Q * Q, axis=-1))[..., None]
-    return np.arccos(np.sum(p * q, axis=-1))
+    return xp_of(p).acos(np.sum(p * q, axis=-1))
 
 
 def _angle_arccos_clipped(P, Q):

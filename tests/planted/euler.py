@@ -14,12 +14,13 @@ from cgconform.impl import euler as EI
 from cgconform.spec import euler as S
 
 from . import Planted
-from .generic import float32_inside, nan_swallowed
+from .generic import float32_inside, matmul, nan_swallowed, xp_of
 
 
 def _R(ax, t):
     """chapter 4's R_axis(t), batched numpy."""
-    c, s = np.cos(t), np.sin(t)
+    xp = xp_of(np.asarray(t))
+    c, s = xp.cos(t), xp.sin(t)
     n = "xyz".index(ax)
     i, j = (n + 1) % 3, (n + 2) % 3
     M = np.zeros(np.shape(t) + (3, 3), dtype=np.result_type(t, np.float32))
@@ -31,7 +32,7 @@ def _R(ax, t):
 def _product(angles, axes):
     out = _R(axes[0], angles[..., 0])
     for n in (1, 2):
-        out = out @ _R(axes[n], angles[..., n])
+        out = matmul(out, _R(axes[n], angles[..., n]))
     return out
 
 
@@ -53,7 +54,7 @@ def _tm_seed_moving_axes(angles, seq):
     a, b, g = angles[..., 0], angles[..., 1], angles[..., 2]
     M = _R(i, a)
     for ax, t in ((j, b), (k, g), (j, -a), (i, -b), (j, b), (i, a)):
-        M = M @ _R(ax, t)
+        M = matmul(M, _R(ax, t))
     return M.astype(angles.dtype)
 
 

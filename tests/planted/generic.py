@@ -36,3 +36,24 @@ def float32_inside(fid: str, catches: tuple, name: str | None = None) -> Planted
 
     return Planted(name or f"{fid}:float32_inside", fid, fn, catches,
                    "casts float64 inputs to float32 and computes there (a classic of GPU-minded code)")
+
+
+# --- what the seed's literal versions compute with ---------------------------------------------------
+
+def xp_of(*arrays):
+    """The namespace impl uses for these arrays: numpy's, or, under impl.core.correctly_rounded()
+    (the vectors export deciding its Erratum flags), numpy's with correctly rounded sin, cos,
+    atan2, acos, ... The seed's literal versions take their elementary functions from it, so that
+    the flags they decide are the same on every machine."""
+    from cgconform.impl.core import namespace
+
+    return namespace(*arrays)
+
+
+def matmul(A, B):
+    """A @ B over the last two axes, the products summed in a fixed order: numpy's @ goes to BLAS,
+    whose kernel (and so the last bits) depends on the CPU."""
+    out = A[..., :, :1] * B[..., :1, :]
+    for k in range(1, A.shape[-1]):
+        out = out + A[..., :, k:k + 1] * B[..., k:k + 1, :]
+    return out

@@ -13,7 +13,7 @@ from cgconform.impl import interpolation as I
 from cgconform.impl import quaternions as Q
 
 from . import Planted
-from .generic import float32_inside, nan_swallowed
+from .generic import float32_inside, matmul, nan_swallowed, xp_of
 
 
 def _unit(q):
@@ -33,10 +33,11 @@ def _flip(q1, q2):
 
 def _slerp_long_way(q1, q2, u):
     """The seed's formula literally: theta the angle between q1 and q2 as given (no flip)."""
-    th = 2 * np.arctan2(np.linalg.norm(q1 - q2, axis=-1), np.linalg.norm(q1 + q2, axis=-1))
-    s = np.sin(th)
-    A = np.where(th == 0, 1 - u, np.sin((1 - u) * th) / np.where(th == 0, 1, s))
-    B = np.where(th == 0, u, np.sin(u * th) / np.where(th == 0, 1, s))
+    xp = xp_of(q1)
+    th = 2 * xp.atan2(np.linalg.norm(q1 - q2, axis=-1), np.linalg.norm(q1 + q2, axis=-1))
+    s = xp.sin(th)
+    A = np.where(th == 0, 1 - u, xp.sin((1 - u) * th) / np.where(th == 0, 1, s))
+    B = np.where(th == 0, u, xp.sin(u * th) / np.where(th == 0, 1, s))
     return (A[..., None] * q1 + B[..., None] * q2).astype(q1.dtype)
 
 
@@ -105,8 +106,8 @@ def _slerp_clamps_u(q1, q2, u):
 def _cubic_seed_matrix(points, u):
     """The seed's matrix, row 3 = [-3, 3, 3, 0]."""
     M = np.asarray([[-1, 3, -3, 1], [3, -6, 3, 0], [-3, 3, 3, 0], [1, 0, 0, 0]], dtype=points.dtype)
-    mono = np.stack([u ** 3, u ** 2, u, np.ones_like(u)], axis=-1)
-    return np.einsum("...k,kj,...ji->...i", mono, M, points).astype(points.dtype)
+    mono = np.stack([u * u * u, u * u, u, np.ones_like(u)], axis=-1)  # (u^3 by np.power is the CPU's pow)
+    return matmul(matmul(mono[..., None, :], M), points)[..., 0, :].astype(points.dtype)
 
 
 def _clamps(fn):
@@ -173,7 +174,8 @@ def _third(q, a, b):
     """The 1/3 step from q (impl's slerp): [slerp(q, a, 1/3), slerp(q, b, 1/3)]."""
     t = np.asarray(1 / 3, dtype=q.dtype)
     a, b = a.astype(q.dtype), b.astype(q.dtype)
-    return np.stack([np.asarray(I._slerp(np, q, a, t)), np.asarray(I._slerp(np, q, b, t))], axis=-2).astype(q.dtype)
+    xp = xp_of(q)
+    return np.stack([np.asarray(I._slerp(xp, q, a, t)), np.asarray(I._slerp(xp, q, b, t))], axis=-2).astype(q.dtype)
 
 
 def _controls_bisect_without_double(q_prev, q, q_next):

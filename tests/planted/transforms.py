@@ -9,7 +9,7 @@ from cgconform.impl import IMPLS
 from cgconform.impl import transforms as T
 
 from . import Planted
-from .generic import float32_inside, nan_swallowed
+from .generic import float32_inside, matmul, nan_swallowed, xp_of
 
 ROTATION_IDS = ("rotation.x", "rotation.y", "rotation.z", "transform.rotate_x", "transform.rotate_y",
                 "transform.rotate_z", "rotation.2d")
@@ -53,7 +53,7 @@ def _apply_row_vector(M, P):
 
 def _apply_seed_w_one(M, P):
     """The seed's translation equations, literally: X' = X + X_T (for W = 1 only), W' = 1."""
-    xyz = np.einsum("...ij,...j->...i", M[..., :3, :3], P[..., :3]) + M[..., :3, 3]
+    xyz = matmul(M[..., :3, :3], P[..., :3, None])[..., 0] + M[..., :3, 3]  # (np.einsum's order is the CPU's)
     return np.concatenate([xyz, np.ones_like(xyz[..., :1])], axis=-1)
 
 
@@ -149,7 +149,8 @@ def _extra(fid, kind):
 
 def _rotate_y_seed_first(angle):
     """The seed's first R_y, literally: [[c, 0, -s, 0], [0, 0, 0, 0], [s, 0, c, 0], [0, 0, 0, 1]]."""
-    c, s = np.cos(angle), np.sin(angle)
+    xp = xp_of(np.asarray(angle))
+    c, s = xp.cos(angle), xp.sin(angle)
     z, o = np.zeros_like(c), np.ones_like(c)
     return np.stack([np.stack(r, -1) for r in ([c, z, -s, z], [z, z, z, z], [s, z, c, z], [z, z, z, o])], -2)
 
