@@ -29,7 +29,14 @@ def _backend(name):
 @pytest.mark.parametrize("backend", BACKENDS)
 @pytest.mark.parametrize("formula", BATCHED_IDS, ids=lambda f: f.id)
 def test_batched_equals_one_by_one(formula, backend):
-    """A (2, 3)-batch gives, element by element, what each case alone gives (bit for bit)."""
+    """A (2, 3)-batch gives, element by element, what each case alone gives: the same answer within
+    the spec's bound (exactly, for exact outputs).
+
+    Not bit for bit: no backend promises that. numpy's, torch's and XLA's elementwise kernels run
+    in SIMD lanes with a different path for the tail of a batch, chosen by batch size and by the
+    CPU's vector width (torch's answer for one element differed from the batch's by 1 ulp on a CPU
+    without AVX-512, quat.bezier_controls). What a batch must not do is mix up or lose elements:
+    each element's answer, batched and alone, is held to the oracle's bound at that element."""
     _backend(backend)
     t = ImplTarget(backend)
     rng = np.random.default_rng(7)
@@ -38,8 +45,13 @@ def test_batched_equals_one_by_one(formula, backend):
     assert out.shape[:2] == (2, 3)
     for i in range(2):
         for j in range(3):
-            one = np.asarray(t.call(formula.id, **{k: v if isinstance(v, str) else v[i, j] for k, v in batch.items()}))
-            np.testing.assert_array_equal(out[i, j], one)
+            case = {k: v if isinstance(v, str) else v[i, j] for k, v in batch.items()}
+            one = np.asarray(t.call(formula.id, **case))
+            assert out[i, j].shape == one.shape and out[i, j].dtype == one.dtype
+            if not np.array_equal(out[i, j], one, equal_nan=True):
+                # measure raises Violation past the bound (or on any difference, for exact outputs)
+                assert (measure(formula, case, out[i, j]) or 0) <= 1
+                assert (measure(formula, case, one) or 0) <= 1
 
 
 @pytest.mark.parametrize("dtype", [np.float32, np.float64])
