@@ -132,11 +132,8 @@ def memo_dir(tmp_path_factory):
     """One crosscheck.memo folder for the whole run, shared by pytest-xdist's workers: the exports
     below write the exact part of every test there, and the exports on lesser CPUs take it from
     there (what a CPU could change, they compute afresh)."""
-    uid = os.environ.get("PYTEST_XDIST_TESTRUNUID")
-    if uid:  # the same for every worker of this run
-        import tempfile
-
-        return Path(tempfile.gettempdir()) / f"cgconform-vectors-memo-{uid}"
+    if os.environ.get("PYTEST_XDIST_WORKER"):  # a worker's basetemp is popen-gwN in the run's own
+        return tmp_path_factory.getbasetemp().parent / "vectors-memo"  # (which pytest keeps or removes)
     return tmp_path_factory.mktemp("vectors-memo")
 
 
