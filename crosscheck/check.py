@@ -91,7 +91,8 @@ def _error(law, dtype, target, message, case):
     replay = (f"cgconform replay {law.name} --target {target} --case '{json.dumps(inputs)}'"
               if inputs is not None else "")
     return {"law": law.name, "ids": list(law.ids), "id": law.primary, "target": target, "dtype": dtype,
-            "status": "error", "worst": None, "bound": None, "ratio": None, "examples": 0, "counterexample": inputs,
+            "status": "error", "severity": "crashed", "worst": None, "bound": None, "ratio": None, "examples": 0,
+            "counterexample": inputs,
             "message": message + (f" (last call: {case['id']})" if case else ""), "replay": replay}
 
 
@@ -227,11 +228,12 @@ def _group(session, target_name, fid, g, tc, outcomes) -> dict:
             break
     not_run = todo if incident is not None else []
     if outcomes is not None:
-        for tc_, status, ratio, answer, message in (msg or {}).pop("outcomes", []):
-            outcomes[(fid, tc_)] = (g["law"], g["dtype"], V.Outcome(status, ratio, answer, message))
+        for tc_, status, ratio, answer, message, severity in (msg or {}).pop("outcomes", []):
+            outcomes[(fid, tc_)] = (g["law"], g["dtype"], V.Outcome(status, ratio, answer, message, severity))
         for at, inc in incidents:
             if at is not None:
-                outcomes[(fid, at)] = (g["law"], g["dtype"], V.Outcome("fail", math.inf, inc["message"], inc["message"]))
+                outcomes[(fid, at)] = (g["law"], g["dtype"], V.Outcome("fail", math.inf, inc["message"], inc["message"],
+                                                                              "crashed"))
         for t in not_run:
             outcomes[(fid, t)] = (g["law"], g["dtype"], V.Outcome("not-checked", message="not run: the target "
                                                                   f"crashed or hung {len(incidents)} times in this group"))
@@ -248,7 +250,7 @@ def _group(session, target_name, fid, g, tc, outcomes) -> dict:
         rest += f"; the other tests: {msg['status']}" + (f" ({msg['message']})" if msg.get("message") else "")
     first = crashed[0] if crashed else None
     test = next((t for t in g["tests"] if t["tcId"] == first), None)
-    res.update(status="error", message=f"{where}: {said}{rest}", failing=sorted(set(res.get("failing", [])) | set(crashed)),
+    res.update(status="error", severity="crashed", message=f"{where}: {said}{rest}", failing=sorted(set(res.get("failing", [])) | set(crashed)),
                counterexample={"tcId": first, "inputs": test["inputs"]} if test else None,
                replay=V.replay_command(session.name, fid, first) if test else "")
     return res

@@ -495,15 +495,18 @@ def cmd_diff(args) -> int:
     d = V.diff(before, after, args.factor)
     print(f"{before.get('target')} {d['versions']['before']} (recorded) -> {rep.name} {d['versions']['after']} (now)")
     labels = {"newlyFailing": "newly failing", "noLongerRun": "no longer run (unsupported now)",
-              "errorGrew": f"error grown more than {args.factor:g}x", "newlyPassing": "newly passing",
-              "errorShrank": f"error shrunk more than {args.factor:g}x", "added": "tests added", "removed": "tests removed"}
+              "errorGrew": f"error grown more than {args.factor:g}x (passing) or a worse class (failing)",
+              "newlyPassing": "newly passing",
+              "errorShrank": f"error shrunk more than {args.factor:g}x (passing) or a better class (failing)",
+              "added": "tests added", "removed": "tests removed"}
     for k, label in labels.items():
         rows = d[k]
         print(f"  {label}: {len(rows)}")
         for row in rows[:args.show]:
             if "before" in row:
-                print(f"    {row['case']} {row['law']} [{row['dtype']}]: {row['before']['status']} "
-                      f"{row['before']['ratio']} -> {row['after']['status']} {row['after']['ratio']}")
+                print(f"    {row['case']} {row['law']} [{row['dtype']}]: " + " -> ".join(
+                    f"{e['status']} {e['ratio']}" + (f" ({e['severity']})" if e.get("severity") else "")
+                    for e in (row["before"], row["after"])))
             else:
                 print(f"    {row['case']} {row['law']} [{row['dtype']}]")
     if d["specChanged"]:

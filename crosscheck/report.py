@@ -62,7 +62,7 @@ def summary_table(results, targets, merge=False, list_failures=True) -> str:
     elif fails:
         lines += ["", f"{len(fails)} failing:"]
         for r in fails:
-            lines.append(f"  {r.law} on {r.target} {r.dtype}: {r.message}")
+            lines.append(f"  {r.law} on {r.target} {r.dtype}" + (f" ({r.severity})" if r.severity else "") + f": {r.message}")
             if r.replay:
                 lines.append(f"    replay: {r.replay}")
     else:
@@ -87,7 +87,7 @@ def summary_markdown(results, targets, report, merge=False) -> str:
     if fails:
         out.append("## Failures")
         for r in fails:
-            out += [f"- `{r.law}` on {r.target} {r.dtype}: {r.message}"
+            out += [f"- `{r.law}` on {r.target} {r.dtype}" + (f" ({r.severity})" if r.severity else "") + f": {r.message}"
                     + (f" (documented: {r.documented})" if getattr(r, "documented", "") else ""),
                     f"  - replay: `{r.replay}`"]
     return "\n".join(out) + "\n"

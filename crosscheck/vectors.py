@@ -23,6 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from cgconform.properties.accuracy import flat as _flat
+from cgconform.properties.law import SEVERITIES, severity_rank, worse_key
 
 from .inputs import InputFileError, read_json, schema_error, validator
 
@@ -916,7 +917,7 @@ def judge(formula, test, got, dtype_name, flush: bool = False) -> float | None:
         raise Violation(f"dtype not preserved: {dtype_name} in, {got.dtype} out", math.inf)
     have = _flat(got.tolist())
     if not all(math.isfinite(h) for h in have):
-        raise Violation(f"non-finite output {have}", math.inf)
+        raise Violation(f"non-finite output {have}", math.inf, severity="NaN or inf")
     tolerance = test["toleranceFTZ"] if flush and "toleranceFTZ" in test else test["tolerance"]
     if eq == "euler-set":
         from cgconform.properties.euler import euler_set_judge
@@ -945,7 +946,7 @@ def judge(formula, test, got, dtype_name, flush: bool = False) -> float | None:
                 worst, at, err = r, i, float(e)
         worst = min(worst, 1.0) if inside else max(worst, math.nextafter(1.0, math.inf))
         if worst < best:
-            best = Measured(worst, err, tol[at])
+            best = Measured(worst, err, tol[at], magnitude=abs(float(want[at])))
             detail = f"component {at}: got {have[at]!r}, expected {want[at]!r}, |error| {err:.3g} > tolerance {tol[at]:.3g}"
     if eq == "unit-axis" and math.isfinite(best):
         n = X.MP.sqrt(sum((X.to_mp(Fraction(h)) ** 2 for h in have[1:]), X.MP.mpf(0)))
@@ -968,6 +969,7 @@ class Outcome:
     ratio: float | None = None
     answer: object = None
     message: str = ""
+    severity: str = ""  # of a failure (properties.law.SEVERITIES)
 
 
 def run_test(target, formula, test, dtype_name) -> Outcome:
@@ -989,18 +991,19 @@ def run_test(target, formula, test, dtype_name) -> Outcome:
         why = _rejection(formula, test, target, e)
         if why is None:
             return Outcome("pass", answer=f"raises {what}")
-        return Outcome("fail", math.inf, f"raises {what}", f"raised {what}: {e} ({why})")
+        return Outcome("fail", math.inf, f"raises {what}", f"raised {what}: {e} ({why})", "raised")
     answer = _nest(num, np.asarray(got).tolist()) if not isinstance(got, str) else got
     if test["result"] == "invalid":
         arr = np.asarray(got, dtype=float)
         ok = {"raise": False, "nan": bool(np.any(np.isnan(arr))), "raise-or-nan": bool(np.all(np.isnan(arr)))}
         if ok[test["expect"]]:
             return Outcome("pass", answer=answer)
-        return Outcome("fail", math.inf, answer, f"{test['comment']}: gave {answer} ({EXPECTS[test['expect']]})")
+        return Outcome("fail", math.inf, answer, f"{test['comment']}: gave {answer} ({EXPECTS[test['expect']]})",
+                       "wrong answer")
     try:
         r = judge(formula, test, got, dtype_name, flushes(target))
     except Violation as v:
-        return Outcome("fail", v.ratio if v.ratio is not None else math.inf, answer, str(v))
+        return Outcome("fail", v.ratio if v.ratio is not None else math.inf, answer, str(v), v.severity)
     return Outcome("pass", r, answer)
 
 
@@ -1055,7 +1058,7 @@ def check_group(target, formula, group, tc=None, outcomes=None, before=None):
     from cgconform.properties.law import Measured
 
     res = LawResult(group["law"], (formula.id,), target.name, group["dtype"], "pass")
-    failing, worst, first, counts = [], None, None, {}
+    failing, worst, at_worst, counts = [], None, None, {}
     for test in group["tests"]:
         if tc is not None and test["tcId"] not in tc:
             continue
@@ -1069,16 +1072,19 @@ def check_group(target, formula, group, tc=None, outcomes=None, before=None):
             counts[o.answer] = counts.get(o.answer, 0) + 1
         if o.status == "fail":
             failing.append(test["tcId"])
-            first = first or (test, o)
+            if at_worst is None or worse_key(o.severity, o.ratio) > worse_key(at_worst[1].severity, at_worst[1].ratio):
+                at_worst = (test, o)
         if o.ratio is not None and o.status in ("pass", "fail"):
             worst = o.ratio if worst is None or o.ratio > worst else worst
     res.examples = counts.get("pass", 0) + counts.get("fail", 0)
     res.worst = worst if worst is None or isinstance(worst, Measured) else Measured(float(worst))
     res.behaviour = ", ".join(f"{k} ({v})" for k, v in sorted(counts.items()) if k.startswith("raises"))
-    if first:
-        test, o = first
-        res.status = "fail"
-        res.message = f"{len(failing)} of {res.examples} tests fail; first, tcId {test['tcId']}: {o.message}"
+    res.severity = SEVERITIES[0] if res.examples else ""
+    if at_worst:
+        test, o = at_worst
+        res.status, res.severity, res.failures = "fail", o.severity, len(failing)
+        res.message = (f"{len(failing)} of {res.examples} tests fail; the worst, tcId {test['tcId']} ({o.severity}): "
+                       f"{o.message}")
         res.counterexample = {"tcId": test["tcId"], "inputs": test["inputs"]}
         res.replay = replay_command(getattr(target, "replay_name", target.name), formula.id, test["tcId"])
         doc_url = (getattr(target, "documented", None) or {}).get(group["law"])
@@ -1133,7 +1139,8 @@ RECORD_FILE_SCHEMA = {
             "type": "object", "required": ["law", "dtype", "status", "ratio"],
             "properties": {"law": {"type": "string"}, "dtype": {"enum": list(DTYPES)},
                            "status": {"enum": ["pass", "fail", "unsupported", "not-checked"]},
-                           "ratio": {"anyOf": [_NUMBER, {"type": "null"}]}}}},
+                           "ratio": {"anyOf": [_NUMBER, {"type": "null"}]},
+                           "severity": {"enum": list(SEVERITIES)}}}},
     },
 }
 
@@ -1163,6 +1170,8 @@ def record_of(name: str, version: str, docs, outcomes: dict) -> dict:
     for (fid, tc), (law, dtype, o) in sorted(outcomes.items()):
         cases[f"{fid}#{tc}"] = {"law": law, "dtype": dtype, "status": o.status,
                                 "ratio": None if o.ratio is None else num(float(o.ratio)), "answer": o.answer}
+        if o.status == "fail":
+            cases[f"{fid}#{tc}"]["severity"] = o.severity
     return {"schema": RECORD_SCHEMA, "schemaVersion": 1, "target": name, "version": version,
             "vectors": {d["specId"]: tests_digest(d) for d in docs}, "cases": cases}
 
@@ -1178,10 +1187,17 @@ def _r(entry) -> float | None:
     return None if r is None else float(unnum(r))
 
 
+def _worse(y: dict, x: dict) -> bool:
+    """Is failing test entry ``y`` in a worse severity class than ``x``? (Within a class a failing
+    test's ratio is not compared: beyond 1e3x it spans any size, set by its tightest component.)"""
+    return x["status"] == y["status"] == "fail" and severity_rank(y.get("severity")) > severity_rank(x.get("severity"))
+
+
 def diff(before: dict, after: dict, factor: float = 10.0, floor: float = 0.01) -> dict:
     """What changed between two records of a target on the same vectors. Regressions: a test that
-    passed and now fails (or is no longer run), and a passing test's error (in units of the
-    tolerance, below ``floor`` counted as ``floor``) grown by more than ``factor``. Also reported: newly passing,
+    passed and now fails (or is no longer run), a passing test's error (in units of the
+    tolerance, below ``floor`` counted as ``floor``) grown by more than ``factor``, and a failing
+    test gone into a worse severity class (properties.law.SEVERITIES). Also reported: newly passing,
     errors shrunk by more than the factor, tests added or removed, spec IDs whose tests changed
     (the spec or the oracle)."""
     out = {k: [] for k in ("newlyFailing", "noLongerRun", "errorGrew", "newlyPassing", "errorShrank", "added",
@@ -1202,6 +1218,8 @@ def diff(before: dict, after: dict, factor: float = 10.0, floor: float = 0.01) -
             out["newlyPassing"].append(row)
         elif x["status"] == "pass" and y["status"] in ("unsupported", "not-checked"):
             out["noLongerRun"].append(row)
+        elif _worse(y, x) or _worse(x, y):
+            out["errorGrew" if _worse(y, x) else "errorShrank"].append(row)
         elif x["status"] == y["status"] == "pass" and _r(x) is not None and _r(y) is not None:
             r0, r1 = max(_r(x), floor), max(_r(y), floor)
             if r1 > factor * r0:

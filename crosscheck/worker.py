@@ -148,7 +148,8 @@ def _group(traced, req) -> dict:
         traced.at_test(None)
     d = r.to_json()
     if outcomes is not None:
-        d["outcomes"] = [[tc, o.status, o.ratio, o.answer, o.message] for (_, tc), (_, _, o) in outcomes.items()]
+        d["outcomes"] = [[tc, o.status, o.ratio, o.answer, o.message, o.severity]
+                         for (_, tc), (_, _, o) in outcomes.items()]
     return d
 
 

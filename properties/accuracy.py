@@ -154,7 +154,7 @@ def measure(formula: Formula, case: dict, got, expected=None, flush: bool = Fals
     if len(have) != len(want):
         raise Violation(f"got shape {got.shape}, expected {len(want)} components", math.inf)
     bounds = component_bounds(formula, ex, dtype, flush)
-    worst, detail = Measured(0.0), ""
+    worst, detail, nonfinite = Measured(0.0), "", False
     for i, (h, w, s, b) in enumerate(zip(have, want, scales, bounds)):
         if not math.isfinite(h):
             err = math.inf
@@ -163,7 +163,8 @@ def measure(formula: Formula, case: dict, got, expected=None, flush: bool = Fals
             err = abs(X.to_mp(X.to_fraction(h)) - X.to_mp(w))
             ratio = float(err / b)  # mpf -> float: inf, never an error
         if ratio > worst or (i == 0 and worst == 0):
-            worst = Measured(ratio, float(err), float(b))
+            nonfinite = not math.isfinite(h)
+            worst = Measured(ratio, float(err), float(b), magnitude=float(abs(X.to_mp(w))))
             ulps = (float(X.to_mp(abs(X.to_fraction(h) - X.to_fraction(w)) / X.ulp(w, dtype)))
                     if math.isfinite(h) else math.inf)
             detail = (f"component {i}: got {h!r}, exact {X.round_to(w, dtype)!r} ({ulps:.3g} ulps), "
@@ -175,7 +176,7 @@ def measure(formula: Formula, case: dict, got, expected=None, flush: bool = Fals
                 return measure(formula, case, got, expected=oracle_of(formula, dtype, alt), flush=flush)
             except Violation:
                 pass
-        raise Violation(detail, worst)
+        raise Violation(detail, worst, severity="NaN or inf" if nonfinite else None)
     return worst
 
 
@@ -261,7 +262,7 @@ def call_in_domain(target, formula: Formula, case: dict):
     try:
         return target.call(formula.id, **case)
     except DomainError as e:
-        raise Violation(f"raised on an input inside the domain: {e}", math.inf) from None
+        raise Violation(f"raised on an input inside the domain: {e}", math.inf, severity="raised") from None
 
 
 def accuracy_law(formula_id: str, strategy, fixed=None, doc=""):
@@ -448,7 +449,8 @@ def check_errors(err, bound, what, metric="absolute error per component"):
             worst, at = r, i
     m = Measured(worst, float(err[at]), float(bound[at]), metric) if err else Measured(0.0)
     if worst > 1:
-        raise Violation(f"{what}: component {at} off by {float(err[at]):.3g}, bound {float(bound[at]):.3g}", m)
+        raise Violation(f"{what}: component {at} off by {float(err[at]):.3g}, bound {float(bound[at]):.3g}", m,
+                        severity=None if X.MP.isfinite(err[at]) else "NaN or inf")
     return m
 
 

@@ -31,7 +31,7 @@ from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import answer_set, component_bounds
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
                        flat, in_domain, nan_law, rejects_law, skip_if_flushed, spec_bounds)
-from .law import OutOfDomain, Violation, dtype_of, law
+from .law import Measured, OutOfDomain, Violation, dtype_of, law
 from .quaternions import _bad_axes, _tm_perturbation, not_rotations, not_unit_quaternions, rotation_matrices
 from .quaternions import unit_quaternions as _unit_quaternions
 from .strategies import cast, pairs, unit_vectors, vectors
@@ -59,16 +59,19 @@ def _best(got, candidates, bound, what):
 
 def _canonical_aa(got, bound):
     """theta in [0, pi] (within theta's bound): the other representative is canonical only at pi."""
-    t = as_mp(got[0])
-    if t < -as_mp(bound[0]) or t > MP.pi + as_mp(bound[0]):
-        raise Violation(f"theta = {float(t)} is outside the canonical [0, pi]")
+    t, b = as_mp(got[0]), as_mp(bound[0])
+    if t < -b or t > MP.pi + b:
+        out = -t if t < 0 else t - MP.pi  # how far outside, in units of theta's bound
+        raise Violation(f"theta = {float(t)} is outside the canonical [0, pi]",
+                        Measured(float(out / b), float(out), float(b)))
 
 
 def _canonical_rv(got, bound):
     """|r| <= pi (within |bound|_2)."""
-    n = _norm2(got)
-    if n > MP.pi + _norm2(bound):
-        raise Violation(f"|r| = {float(n)} is outside the canonical ball |r| <= pi")
+    n, b = _norm2(got), _norm2(bound)
+    if n > MP.pi + b:
+        raise Violation(f"|r| = {float(n)} is outside the canonical ball |r| <= pi",
+                        Measured(float((n - MP.pi) / b), float(n - MP.pi), float(b)))
 
 
 def _rv_members(r):
@@ -292,7 +295,7 @@ def _orthonormal(target, c):
     det = (Rf[0][0] * (Rf[1][1] * Rf[2][2] - Rf[1][2] * Rf[2][1]) - Rf[0][1] * (Rf[1][0] * Rf[2][2] - Rf[1][2] * Rf[2][0])
            + Rf[0][2] * (Rf[1][0] * Rf[2][1] - Rf[1][1] * Rf[2][0]))
     if not det > 0:
-        raise Violation(f"det R = {float(det)}: not a rotation")
+        raise Violation(f"det R = {float(det)}: not a rotation", severity="wrong answer")
     return w
 
 
@@ -341,7 +344,7 @@ def _set_accuracy(fid, candidates):
         skip_if_flushed(target, c)
         got = call_in_domain(target, f, c)
         if not np.all(np.isfinite(got)):
-            raise Violation(f"{np.asarray(got).tolist()} is not finite")
+            raise Violation(f"{np.asarray(got).tolist()} is not finite", severity="NaN or inf")
         want = f.oracle(**ex)
         bound = spec_bounds(fid, target, dt, **ex)
         if fid == "axis_angle.from_matrix" and want[0] == 0:
@@ -654,7 +657,7 @@ def _q_set_accuracy(fid):
         if got.dtype != dt:
             raise Violation(f"dtype not preserved: {dt} in, {got.dtype} out")
         if not np.all(np.isfinite(got)):
-            raise Violation(f"{got.tolist()} is not finite")
+            raise Violation(f"{got.tolist()} is not finite", severity="NaN or inf")
         want = f.oracle(**ex)
         bound = spec_bounds(fid, target, dt, **ex)
         return _best(exact_of(got), cands(want, ex), bound, f"{fid} vs the exact answer")

@@ -52,7 +52,7 @@ def _check(err, bound, what):
     """err <= bound componentwise, else Violation; returns the worst ratio."""
     err, bound = np.atleast_1d(_f64(err)), np.atleast_1d(_f64(bound))
     if not np.all(np.isfinite(err)):
-        raise Violation(f"{what}: not finite", math.inf)
+        raise Violation(f"{what}: not finite", math.inf, severity="NaN or inf")
     ratio = float(np.max(err / bound))
     if ratio > 1:
         raise Violation(f"{what}: error {np.max(err):.3g} above the bound {float(bound[np.argmax(err / bound)]):.3g}", ratio)
@@ -142,7 +142,7 @@ def _triangle(target, c):
         raise OutOfDomain("P + Q overflows")
     n_s, n_p, n_q = (float(target.call("euclid.norm", P=x)) for x in (S, P, Q))
     if not all(map(math.isfinite, (n_s, n_p, n_q))):
-        raise Violation(f"norms {n_s}, {n_p}, {n_q} not finite", math.inf)
+        raise Violation(f"norms {n_s}, {n_p}, {n_q} not finite", math.inf, severity="NaN or inf")
     u, eta = X.unit_roundoff(P.dtype), eta_for(target, P.dtype)
     cn = C("euclid.norm")
     bound = u * ((cn + 1) * n_s + cn * (n_p + n_q)) + 3 * (cn + 1) * eta + 2 ** -52 * (n_p + n_q)

@@ -216,7 +216,7 @@ def gradient_law(formula_id: str) -> None:
         for n in names:
             g = np.asarray(grads[n], dtype=np.float64).reshape(-1)
             if not np.all(np.isfinite(g)):
-                raise Violation(f"d/d{n} of sum(w f) is {g.tolist()}: not finite where f is smooth", float("inf"))
+                raise Violation(f"d/d{n} of sum(w f) is {g.tolist()}: not finite where f is smooth", float("inf"), severity="NaN or inf")
             x = _values(ex[n])
             g = tangent(kinds[n], x, [X.to_mp(Fraction(float(v))) for v in g])
             exact = [sign * v for v in tangent(kinds[n], x, g1[n])]

@@ -367,7 +367,7 @@ def _slerp_identical(target, c):
     dt = dtype_of(c)
     r = _call(target, "quat.slerp", **c)
     if not np.all(np.isfinite(r)):
-        raise Violation(f"slerp(q, +-q, u) = {r.tolist()}: not finite (a division by sin 0?)")
+        raise Violation(f"slerp(q, +-q, u) = {r.tolist()}: not finite (a division by sin 0?)", severity="NaN or inf")
     ex = dict(q1=exact_of(c["q1"]), q2=exact_of(c["q2"]), u=exact_of(c["u"]))
     b = spec_bounds("quat.slerp", target, dt, **ex)
     gap = [abs(as_mp(x) - as_mp(y)) for x, y in zip(S.slerp_exact(ex["q1"], ex["q2"], ex["u"]), ex["q1"])]

@@ -6,25 +6,76 @@ case's error in units of its bound (or None for a yes/no law) and raises ``Viola
 law fails. ``OutOfDomain`` drops a case the law does not speak about."""
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Callable
 
 import numpy as np
 
 
+# How wrong a case is, from least to worst: a law reports its worst case over everything it ran by
+# this order first and the ratio second, and shrinks its counterexample without leaving the class.
+SEVERITIES = (
+    "within the bound",
+    "up to 10x",  # the error in units of the spec's bound
+    "up to 1e3x",
+    "beyond 1e3x",  # also any violation of a yes/no law (an identity, a symmetry: its bound is 0)
+    "wrong answer",  # an error >= WRONG, absolute for values up to 1, relative above
+    "NaN or inf",  # a non-finite answer where the exact one is finite
+    "raised",  # the target raised on an input inside the domain
+    "crashed",  # the target's process died or hung (crosscheck.check)
+)
+WRONG = 1e-3
+
+
+def severity_rank(severity: str | None) -> int:
+    return SEVERITIES.index(severity) if severity in SEVERITIES else 0
+
+
+def worse_key(severity: str | None, ratio) -> tuple:
+    """Orders findings worst last: by severity class, then by ratio (a yes/no law's has none)."""
+    return severity_rank(severity), -1.0 if ratio is None else float(ratio)
+
+
+def severity_of(ratio, error=None, magnitude=None) -> str:
+    """The class of an error of ``ratio`` bounds (None: a yes/no law's violation). ``error``, in
+    the spec's metric, and ``magnitude``, the exact value's size where known, tell a wrong answer."""
+    if ratio is None:
+        return SEVERITIES[3]
+    ratio = float(ratio)
+    if ratio <= 1:
+        return SEVERITIES[0]
+    if error is not None and float(error) >= WRONG * max(1.0, float(magnitude or 0.0)):
+        return SEVERITIES[4]
+    if ratio == math.inf and error is None:  # an answer no error measures (a wrong exact output, a dtype)
+        return SEVERITIES[4]
+    return SEVERITIES[1] if ratio <= 10 else SEVERITIES[2] if ratio <= 1e3 else SEVERITIES[3]
+
+
 class Violation(AssertionError):
-    def __init__(self, message: str, ratio: float | None = None):
+    """A law's verdict on one case. ``severity`` (one of SEVERITIES) defaults to the class of
+    ``ratio`` (and of its error, where the ratio is a Measured)."""
+
+    def __init__(self, message: str, ratio: float | None = None, severity: str | None = None):
         super().__init__(message)
         self.ratio = ratio
+        if severity is None:
+            severity = severity_of(ratio, getattr(ratio, "error", None), getattr(ratio, "magnitude", None))
+            if severity == SEVERITIES[0]:  # a law that raises at or below its bound still failed
+                severity = SEVERITIES[1]
+        elif severity not in SEVERITIES:
+            raise ValueError(f"severity {severity!r} is not one of {SEVERITIES}")
+        self.severity = severity
 
 
 class Measured(float):
     """An error in units of its bound (the float), carrying the error and the bound themselves in
-    the spec's metric (absolute error per component, or radians of geodesic angle, ...)."""
+    the spec's metric (absolute error per component, or radians of geodesic angle, ...) and, where
+    known, the size of the exact value at that component (``magnitude``)."""
 
-    def __new__(cls, ratio, error=None, bound=None, metric="absolute error per component"):
+    def __new__(cls, ratio, error=None, bound=None, metric="absolute error per component", magnitude=None):
         x = super().__new__(cls, ratio)
-        x.error, x.bound, x.metric = error, bound, metric
+        x.error, x.bound, x.metric, x.magnitude = error, bound, metric, magnitude
         return x
 
 

@@ -72,7 +72,7 @@ def _answer(target, fid, /, **case):
     an inf or NaN there (a naive glFrustum's -2fn/(f - n) overflowing, say) is a violation."""
     got = np.asarray(_call(target, fid, **case))
     if not np.all(np.isfinite(np.asarray(got, dtype=np.float64))):
-        raise Violation(f"{fid} gave {got.tolist()}: not finite, though the exact answer is", math.inf)
+        raise Violation(f"{fid} gave {got.tolist()}: not finite, though the exact answer is", math.inf, severity="NaN or inf")
     return _fr(got)
 
 

@@ -7,10 +7,10 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
-from hypothesis import HealthCheck, Phase, Verbosity, given, reject, seed as hseed, settings
+from hypothesis import HealthCheck, Phase, Verbosity, given, reject, seed as hseed, settings, target
 
 from .accuracy import skip_if_flushed
-from .law import BEHAVIOUR, Measured
+from .law import BEHAVIOUR, SEVERITIES, Measured, severity_rank, worse_key
 from .law import Law, NotJudged, OutOfDomain, Violation
 from .target import Target, TargetError, Unsupported
 
@@ -54,6 +54,9 @@ class LawResult:
     replay: str = ""
     behaviour: str = ""  # what the target did with bad input: "raises ValueError (12), NaN (3)"
     documented: str = ""  # a failure that is the library's documented behaviour: the docs' URL
+    severity: str = ""  # of the worst case (properties.law.SEVERITIES); "" for a skip or an error
+    failures: int = 0  # cases that failed, of ``examples``
+    worst_case: dict | None = None  # the worst case as run: {"inputs", "message", "replay"}
 
     def to_json(self) -> dict:
         """As in `cgconform check --json`: ``worst`` and ``bound`` in the spec's metric (the error
@@ -136,12 +139,21 @@ def _settings(profile: str, seed: int | None, shrink: bool = True, cost: int = 1
     )
 
 
-def _run_all(law: Law, dtype: str, profile: str, seed: int | None, one, shrink: bool = True) -> None:
-    for case in (law.fixed(np.dtype(dtype)) if law.fixed else []):
-        one(case)
+class _Worst(Exception):
+    """Raised by the shrinking pass at a case of the worst severity class: what Hypothesis shrinks."""
+
+
+def _run_all(law: Law, dtype: str, profile: str, seed: int | None, judge, shrink: bool = True,
+             fixed: bool = True) -> None:
+    """The law's fixed cases (unless ``fixed`` is False), then Hypothesis's. ``judge(case,
+    generated)`` judges a case and says whether it was in the law's domain."""
+    for case in (law.fixed(np.dtype(dtype)) if fixed and law.fixed else []):
+        judge(case, False)
     if law.strategy is None:
         return
+    one = lambda case: judge(case, True)  # noqa: E731
 
+    # body's source text seeds the derandomised draws (Hypothesis hashes it): keep it as it is
     def body(case):
         if not one(case):
             reject()
@@ -150,6 +162,20 @@ def _run_all(law: Law, dtype: str, profile: str, seed: int | None, one, shrink: 
     if seed is not None:
         test = hseed(seed)(test)
     test()
+
+
+def _climb(ratio, failed: bool) -> None:
+    """Each case's ratio, observed for Hypothesis's targeted phase, which mutates the cases with the
+    largest (finite, so inf and a failure without a ratio, a raise or a yes/no law's, count as the
+    largest; a passing yes/no case has no ratio and says nothing). The phase itself (Phase.target
+    in _settings) is not switched on yet: it changes the derandomised draws, and with it on, one
+    planted bug (aa_from_matrix_no_sign_fix) that only a lucky draw caught is missed. Its law's
+    fixed cases must reach that region first (issue 14)."""
+    if ratio is None and not failed:
+        return
+    r = math.inf if ratio is None else float(ratio)
+    if r == r:  # never NaN
+        target(min(r, 1e300), label="ratio")
 
 
 def _behaviour() -> str:
@@ -174,62 +200,106 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
     if dtype not in getattr(target, "dtypes", (dtype,)):
         res.status, res.message = "skip", f"{target.name} computes in {', '.join(target.dtypes)} only"
         return res
-    state = {"worst": None, "n": 0, "fail": None, "flushed": 0, "error": None, "unsupported": 0, "not_judged": 0}
+    state = {"worst": None, "n": 0, "fail": None, "failures": 0, "flushed": 0, "error": None, "unsupported": 0,
+             "not_judged": 0, "shrunk": None}
+    first_only = not shrink
 
-    def one(case):
+    def judge(case):
+        """(ratio, finding): finding = (severity, ratio, message) for a failing case, else None.
+        None for a case the law does not judge."""
         try:
-            r = run_once(law, target, case)
+            return run_once(law, target, case), None
         except OutOfDomain as e:
             state["flushed"] += "flushes subnormals" in str(e)
             state["not_judged"] += isinstance(e, NotJudged)
-            return False
+            return None
         except Unsupported:  # the target lacks this choice (one Euler sequence of 24): not counted
             state["unsupported"] += 1
-            return False
+            return None
         except Violation as v:
-            state["fail"] = (case, str(v), v.ratio)
-            raise
+            return v.ratio, (v.severity, v.ratio, str(v))
         except TargetError as e:  # a target's crash is a finding, with its input
-            state["fail"] = (case, f"the target raised {e}", None)
-            raise
+            return None, ("raised", None, f"the target raised {e}")
         except Exception as e:  # the law's own code failed: an error of the suite, not a finding
             state["error"] = (case, f"the law raised {type(e).__name__}: {e}")
             raise
+
+    def one(case, generated):
+        judged = judge(case)
+        if judged is None:
+            return False
+        r, finding = judged
         state["n"] += 1
         if r is not None:
             state["worst"] = r if state["worst"] is None else max(state["worst"], r)
+        if generated:
+            _climb(finding[1] if finding else r, finding is not None)
+        if finding is not None:
+            state["failures"] += 1
+            if state["fail"] is None or worse_key(*finding[:2]) > worse_key(*state["fail"][1][:2]):
+                state["fail"] = (case, finding, generated)
+            if first_only:
+                raise _Worst
+        return True
+
+    def at_worst(case, generated):
+        """The shrinking pass: the same draws (climbing the same way), failing at the worst class."""
+        judged = judge(case)
+        if judged is None:
+            return False
+        r, finding = judged
+        _climb(finding[1] if finding else r, finding is not None)
+        if finding is not None and severity_rank(finding[0]) >= severity_rank(state["fail"][1][0]):
+            state["shrunk"] = (case, finding)
+            raise _Worst
         return True
 
     BEHAVIOUR.clear()
     try:
         with np.errstate(all="ignore"):  # overflow to inf is the targets' business, judged by the laws
-            _run_all(law, dtype, profile, seed, one, shrink)
+            _run_all(law, dtype, profile, seed, one, shrink=False)
     except Exception as e:
-        res.behaviour = _behaviour()
-        if state["error"] is None and state["fail"] is None and state["unsupported"] and not state["n"]:
-            res.status, res.message = "skip", f"{target.name} has none of the choices (sequences) this law draws"
-            return res
-        if state["error"] is None and state["fail"] is None and state["not_judged"] and not state["n"]:
-            res.status, res.message = "skip", (f"no case judged: {state['not_judged']} of {target.name}'s answers "
-                                               "were outside this law (another answer, or wrong: see its accuracy law)")
-            return res
-        if state["error"] is not None or state["fail"] is None:
+        if not isinstance(e, _Worst) or state["error"] is not None:
+            res.behaviour = _behaviour()
+            if state["error"] is None and state["fail"] is None and state["unsupported"] and not state["n"]:
+                res.status, res.message = "skip", f"{target.name} has none of the choices (sequences) this law draws"
+                return res
+            if state["error"] is None and state["fail"] is None and state["not_judged"] and not state["n"]:
+                res.status, res.message = "skip", (f"no case judged: {state['not_judged']} of {target.name}'s "
+                                                   "answers were outside this law (another answer, or wrong: see "
+                                                   "its accuracy law)")
+                return res
             case, msg = state["error"] or ({}, f"{type(e).__name__}: {e}")
             res.status, res.message, res.counterexample = "error", msg, case_to_json(case)
             res.replay = replay_command(law, target, case) if case else ""
             return res
-        case, msg, ratio = state["fail"]
-        res.status = "fail"
-        res.message = msg
-        res.counterexample = case_to_json(case)
-        res.replay = replay_command(law, target, case)
+    res.behaviour = _behaviour()
+    res.examples = state["n"]
+    if state["fail"] is not None:
+        case, (severity, ratio, msg), generated = state["fail"]
+        res.status, res.severity, res.failures = "fail", severity, state["failures"]
         ratios = [r for r in (ratio, state["worst"]) if r is not None]
         res.worst = max(ratios) if ratios else None
-        res.examples = state["n"]
+        res.message = msg if first_only else f"{state['failures']} of {state['n']} cases fail; the worst: {msg}"
+        res.worst_case = {"inputs": case_to_json(case), "message": msg, "replay": replay_command(law, target, case)}
+        shrunk = (case, msg)
+        if shrink and generated:  # Hypothesis's own draws: shrink within the worst case's class
+            try:
+                with np.errstate(all="ignore"):
+                    _run_all(law, dtype, profile, seed, at_worst, shrink=True, fixed=False)
+            except _Worst:
+                pass
+            except Exception:  # the shrinker met a case the law cannot judge: keep the worst as run
+                state["shrunk"] = None
+            if state["shrunk"] is not None and severity_rank(state["shrunk"][1][0]) == severity_rank(severity):
+                shrunk = (state["shrunk"][0], state["shrunk"][1][2])
+        res.counterexample = case_to_json(shrunk[0])
+        res.replay = replay_command(law, target, shrunk[0])
+        if shrunk[0] is not case:
+            res.message += f"; shrunk within its class ({severity}) to: {shrunk[1]}"
         return res
-    res.examples = state["n"]
     res.worst = state["worst"]
-    res.behaviour = _behaviour()
+    res.severity = SEVERITIES[0]
     if state["flushed"]:
         res.message = f"{state['flushed']} cases with subnormal inputs not checked: the target flushes subnormals"
     if state["unsupported"] and res.examples < MIN_VALID:

@@ -1,7 +1,13 @@
 """Every planted bug is caught by every law it names: the laws can fail."""
+import math
+
+import numpy as np
 import pytest
 
 from cgconform.properties import get_law, run_law
+from cgconform.properties.law import Violation, severity_of
+from cgconform.properties.runner import case_from_json
+from cgconform.spec import exact as X
 
 from .conftest import PROFILE
 from .planted import all_planted, planted_target
@@ -28,3 +34,43 @@ def test_planted_bugs_name_real_laws_and_ids():
         for law in p.catches:
             assert law in LAWS, f"{p.name} names unknown law {law}"
             assert p.id in LAWS[law].ids, f"{p.name} breaks {p.id}, which {law} does not check"
+
+
+def _planted(name):
+    return next(p for p in all_planted() if p.name == name)
+
+
+@pytest.mark.parametrize("ratio,error,magnitude,severity", [
+    (0.5, 1e-16, 1.0, "within the bound"), (1.0, 1e-16, 1.0, "within the bound"), (3.0, 1e-15, 1.0, "up to 10x"),
+    (10.5, 1e-14, 1.0, "up to 1e3x"), (2e3, 1e-12, 1.0, "beyond 1e3x"), (1e13, 2e-3, 0.5, "wrong answer"),
+    (1e13, 2e-3, 10.0, "beyond 1e3x"),  # relative above 1: 2e-4 of 10 is not yet wrong
+    (None, None, None, "beyond 1e3x"),  # a yes/no law: its bound is 0
+    (math.inf, None, None, "wrong answer")])
+def test_severity_classes(ratio, error, magnitude, severity):
+    assert severity_of(ratio, error, magnitude) == severity
+
+
+def test_a_law_reports_its_worst_case_not_its_first():
+    """Mild (a few times the bound) from the first fixed case on, another rotation at half-turns:
+    run to its first failure, the law sees only the mild error; run in full, it reports the
+    half-turn as a wrong answer, and its counterexample, shrunk, stays a wrong answer."""
+    law = get_law("rotvec.from_matrix:accuracy")
+    target = planted_target(_planted("rotvec_from_matrix_mild_then_wrong_at_half_turns"))
+    first = run_law(law, target, "float64", PROFILE, shrink=False)
+    assert first.status == "fail" and first.severity == "up to 10x", first.message
+    r = run_law(law, target, "float64", PROFILE)
+    assert r.status == "fail" and r.severity == "wrong answer" and float(r.worst) > 1e3, r.message
+    assert r.failures > 1 and r.examples >= r.failures
+    R = case_from_json(r.worst_case["inputs"])["R"]
+    assert abs(sum(X.fractions_of(np.diagonal(R))) + 1) <= 1e-9, "the worst case is a half-turn (tr R = -1)"
+    with pytest.raises(Violation) as again:  # judged again, the shrunk case is in the worst case's class
+        law.check(target, case_from_json(r.counterexample))
+    assert again.value.severity == "wrong answer"
+    assert r.to_json()["severity"] == "wrong answer" and r.replay.startswith("cgconform replay ")
+
+
+def test_a_pass_reports_its_worst_ratio_and_class():
+    from cgconform.properties.target import ImplTarget
+
+    r = run_law(get_law("rotvec.from_matrix:accuracy"), ImplTarget("numpy"), "float64", PROFILE)
+    assert r.status == "pass" and r.severity == "within the bound" and 0 < float(r.worst) <= 1

@@ -16,6 +16,7 @@ import pytest
 
 from cgconform.crosscheck import vectors as V
 from cgconform.properties import ImplTarget, all_laws
+from cgconform.properties.law import SEVERITIES
 from cgconform.spec import all_formulas, get
 
 from .planted import all_planted, planted_target
@@ -246,7 +247,7 @@ def test_impl_jax_passes_the_vectors_where_it_flushes_subnormals():
 
 def test_planted_bugs_that_an_exported_law_catches_fail_the_vectors():
     """The vectors alone catch every planted bug (tests/planted) caught by a law whose cases they carry
-    (accuracy, seed examples, bad input, NaN); 386 of the 391 numpy ones. The other five are caught only by
+    (accuracy, seed examples, bad input, NaN); 387 of the 392 numpy ones. The other five are caught only by
     laws between IDs or on exact endpoints, which a table of cases cannot express."""
     docs = {d["specId"]: d for d in V.load(VEC, validate=False)}
     missed = []
@@ -315,8 +316,28 @@ def test_must_have_targets_check_record_and_diff(tmp_path, name):
     assert data["target"] == name and data["version"] == t["version"] and set(data["vectors"]) == set(ids)
     statuses = Counter(c["status"] for c in data["cases"].values())
     assert statuses["pass"] > 0 and statuses["fail"] == sum(len(x["failing"]) for x in t["results"])
+    assert all(c["severity"] in SEVERITIES[1:] for c in data["cases"].values() if c["status"] == "fail")
+    assert all(x["severity"] in SEVERITIES for x in t["results"] if x["status"] in ("pass", "fail"))
     d = V.diff(data, V.record(target, docs))  # the same library again: nothing changed
     assert d["regressions"] == 0 and not d["newlyPassing"] and not d["specChanged"], d
+
+
+def test_diff_compares_failing_tests_by_their_severity_class():
+    def rec(**cases):
+        return {"target": "t", "version": "1", "vectors": {}, "cases": {
+            k: {"law": "quat.to_matrix:accuracy", "dtype": "float64", "status": "fail", "ratio": r, "severity": sev}
+            for k, (r, sev) in cases.items()}}
+
+    before = rec(a=(5.0, "up to 10x"), b=(5.0, "up to 10x"), c=(1e14, "wrong answer"), d=(3.0, "up to 10x"),
+                 e=(20.0, "up to 1e3x"))
+    after = rec(a=(1e14, "wrong answer"),  # a worse class
+                b=(6.0, "up to 10x"),  # the same class, within the factor
+                c=(5.0, "up to 10x"),  # better
+                d=(300.0, "up to 1e3x"),  # a worse class
+                e=(900.0, "up to 1e3x"))  # the same class: a failing test's ratio is not compared
+    d = V.diff(before, after)
+    assert [r["case"] for r in d["errorGrew"]] == ["a", "d"], d
+    assert [r["case"] for r in d["errorShrank"]] == ["c"] and d["regressions"] == 2
 
 
 def test_diff_finds_the_regression_between_two_releases(tmp_path):

@@ -106,6 +106,16 @@ def _rv_fm_transposed(R):
     return np.asarray(A.rotvec_from_matrix(_T(R)))  # -r: the seed's row-vector matrix read back
 
 
+def _rv_fm_mild_then_wrong_at_half_turns(R):
+    """400 u too large everywhere (a few times the bound: at the identity, the first fixed case,
+    too), and another half-turn (the axis' components rotated) wherever tr R = -1."""
+    r = np.asarray(A.rotvec_from_matrix(R))
+    u = np.finfo(r.dtype).eps / 2
+    r = (r + 400 * u * np.maximum(1.0, np.abs(r))).astype(r.dtype)
+    half = np.trace(R, axis1=-2, axis2=-1) <= -1 + 1e-9
+    return np.where(half[..., None], r[..., [1, 2, 0]], r)
+
+
 # --- rotation vectors -----------------------------------------------------------------------------
 
 def _rv_tm_no_series(r):
@@ -369,6 +379,10 @@ PLANTED = [
     Planted("rotvec_from_matrix_transposed", "rotvec.from_matrix", _rv_fm_transposed,
             ("rotvec.from_matrix:accuracy", "rotvec.from_matrix:matches_quaternion", "rotvec.from_matrix:round_trip"),
             "reads R transposed: -r, the inverse rotation", ("float32", "float64")),
+    Planted("rotvec_from_matrix_mild_then_wrong_at_half_turns", "rotvec.from_matrix",
+            _rv_fm_mild_then_wrong_at_half_turns, ("rotvec.from_matrix:accuracy",),
+            "a few times the bound everywhere and another rotation at half-turns: reported at a half-turn, "
+            "as a wrong answer (tests/test_planted.py)"),
     Planted("rotvec_from_matrix_unchecked", "rotvec.from_matrix", _unchecked(A._rv_from_matrix_core),
             ("rotvec.from_matrix:rejects",), "no orthonormality or det check"),
     nan_swallowed("rotvec.from_matrix"),
