@@ -139,6 +139,9 @@ def all_laws() -> list[Law]:
     from . import gradients
 
     gradients.register()  # after the chapters: a gradient law draws its ID's accuracy cases
+    from . import batches
+
+    batches.register()  # likewise, and runs its accuracy law's check
 
     return sorted(LAWS.values(), key=lambda l: l.name)
 

@@ -247,8 +247,9 @@ def test_impl_jax_passes_the_vectors_where_it_flushes_subnormals():
 
 def test_planted_bugs_that_an_exported_law_catches_fail_the_vectors():
     """The vectors alone catch every planted bug (tests/planted) caught by a law whose cases they carry
-    (accuracy, seed examples, bad input, NaN); 387 of the 392 numpy ones. The other five are caught only by
-    laws between IDs or on exact endpoints, which a table of cases cannot express."""
+    (accuracy, seed examples, bad input, NaN); 387 of the 483 numpy ones. Five others are caught only by
+    laws between IDs or on exact endpoints, which a table of cases cannot express, and the batch law's 91
+    only by a batch of one."""
     docs = {d["specId"]: d for d in V.load(VEC, validate=False)}
     missed = []
     for p in all_planted():

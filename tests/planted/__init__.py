@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 CHAPTERS = ("affine", "euclid", "planes", "transforms", "projections", "euler", "axis_angle", "quaternions",
-            "interpolation", "conversions", "gradients")
+            "interpolation", "conversions", "gradients", "batches")
 
 
 @dataclass(frozen=True)
