@@ -138,8 +138,11 @@ def batch_law(formula_id: str) -> None:
 
     def check(target, case):
         same_as = _answer(target, formula_id, case)
-        differ = [v for v in variants if shaped(v, formula, case) is not None
-                  and (same_as is None or not _same(_answer(Reshaped(target, formula_id, v), formula_id, case), same_as))]
+
+        def agrees(v):
+            return same_as is not None and _same(_answer(Reshaped(target, formula_id, v), formula_id, case), same_as)
+
+        differ = [v for v in variants if shaped(v, formula, case) is not None and not agrees(v)]
         if not differ:
             return None  # every shape gives the item's answer bit for bit: they agree, whatever its accuracy
         item = None  # the single item's own failure: a shape is judged only if it does worse

@@ -56,6 +56,9 @@ def _angle(a, b):
     """The angle between two nonzero 4-vectors, 2 atan2(|a^ - b^|, |a^ + b^|) (stable at 0 and pi)."""
     a, b = _mpv(a), _mpv(b)
     na, nb = _norm(a), _norm(b)
+    if na == 0 or nb == 0:  # only a target's answer can be 0 (every exact quaternion here is unit)
+        zero = [float(x) for x in (a if na == 0 else b)]
+        raise Violation(f"the zero vector {zero} is no rotation", severity="wrong answer")
     a, b = [x / na for x in a], [x / nb for x in b]
     return 2 * MP.atan2(_norm([x - y for x, y in zip(a, b)]), _norm([x + y for x, y in zip(a, b)]))
 
