@@ -295,7 +295,7 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
                 shrunk = (state["shrunk"][0], state["shrunk"][1][2])
         res.counterexample = case_to_json(shrunk[0])
         res.replay = replay_command(law, target, shrunk[0])
-        if shrunk[0] is not case:
+        if res.counterexample != res.worst_case["inputs"]:  # the shrinker found a smaller case
             res.message += f"; shrunk within its class ({severity}) to: {shrunk[1]}"
         return res
     res.worst = state["worst"]
