@@ -275,13 +275,14 @@ def inv(M, dtype=None):
 
 
 def ieee_matmul(A, B):
-    """A @ B (2-D) in the arrays' own dtype by IEEE operations in a fixed order (each product
-    rounded, then summed left to right): a computed product with its rounding noise, the same on
-    every machine (a BLAS kernel's order and its use of FMA depend on the CPU)."""
+    """A @ B over the last two axes (leading axes broadcast) in the arrays' own dtype by IEEE
+    operations in a fixed order (each product rounded, then summed left to right): a computed
+    product with its rounding noise, the same on every machine (a BLAS kernel's order and its use
+    of FMA depend on the CPU)."""
     A, B = np.asarray(A), np.asarray(B)
     dt = np.result_type(A, B)
     A, B = A.astype(dt), B.astype(dt)
-    out = A[:, :1] * B[:1, :]
-    for k in range(1, A.shape[1]):
-        out = out + A[:, k:k + 1] * B[k:k + 1, :]
+    out = A[..., :, :1] * B[..., :1, :]
+    for k in range(1, A.shape[-1]):
+        out = out + A[..., :, k:k + 1] * B[..., k:k + 1, :]
     return out

@@ -51,9 +51,8 @@ def xp_of(*arrays):
 
 
 def matmul(A, B):
-    """A @ B over the last two axes, the products summed in a fixed order: numpy's @ goes to BLAS,
-    whose kernel (and so the last bits) depends on the CPU."""
-    out = A[..., :, :1] * B[..., :1, :]
-    for k in range(1, A.shape[-1]):
-        out = out + A[..., :, k:k + 1] * B[..., k:k + 1, :]
-    return out
+    """A @ B over the last two axes, the products summed in a fixed order (spec.crmath.ieee_matmul):
+    numpy's @ goes to BLAS, whose kernel (and so the last bits) depends on the CPU."""
+    from cgconform.spec.crmath import ieee_matmul
+
+    return ieee_matmul(A, B)
