@@ -140,7 +140,15 @@ def pairs(dtype):
         st.sampled_from((1.0, -1.0)))
     perpendicular = st.builds(lambda a, b, c: (cast(dtype, [a, b, 0.0]), cast(dtype, [-b, a, c])),
                               floats(dtype, -8.0, 8.0), floats(dtype, -8.0, 8.0), floats(dtype, -8.0, 8.0))
-    return st.one_of(independent, parallel, nearly, perpendicular).filter(
+    # angles far below u: P with a zero component j, Q = +-(P + t e_j), t = m 2^-e down to the
+    # subnormals (alpha ~ t / |P|, computed exactly by the cross product; a 0 there is wrong)
+    low = -np.finfo(dtype).minexp - 4
+    tiny = st.builds(
+        lambda p, j, m, e, sign: (_zero(p, j), cast(dtype, sign * (_zero(p, j).astype(np.float64)
+                                                                    + _axis(j, m * 2.0 ** -e)))),
+        moderate, st.integers(0, 2), floats(np.float64, 1.0, 2.0), st.integers(20, low),
+        st.sampled_from((1.0, -1.0))).filter(lambda pq: np.any(pq[0] != 0))
+    return st.one_of(independent, parallel, nearly, perpendicular, tiny).filter(
         lambda pq: np.all(np.isfinite(pq[0])) and np.all(np.isfinite(pq[1])))
 
 

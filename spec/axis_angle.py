@@ -162,10 +162,23 @@ _FM_C = 8.0  # axis_angle.from_matrix's c
 _ANY_AXIS = 2 / (_FM_C * MP.mpf(unit_roundoff("float64")))
 
 
-def _fm_theta_axis_scale(R):
+def _fm_parts(R):
+    """(q, theta, a, |w|, |v|, b_w, |b_v|_2, b_v) at R: the oracle's quaternion and axis-angle, and
+    impl's error in q's components in units of u (quat.from_matrix's from_matrix_errors)."""
     q = Q._from_matrix(R)
     aa = aa_of_quat(q)
-    t = aa[0]
+    b = Q.from_matrix_errors(R)
+    bv = MP.sqrt(sum(x * x for x in b[1:]))
+    return q, aa[0], aa[1:], abs(to_mp(q[0])), MP.sqrt(sum(to_mp(x) ** 2 for x in q[1:])), b[0], bv, b[1:]
+
+
+def _fm_theta_axis_scale(R):
+    q, t, a, w, v, bw, bv, b = _fm_parts(R)
+    # componentwise (from q's per-component errors): theta = 2 atan2(|v|, |w|) moves by
+    # 2 (|w| |dv| + |v| |dw|), plus atan2's ulp and the sqrt (3u theta); a = v / |v| by
+    # (|dv_i| + |a_i| |dv|) / |v|, plus the normalisation's 3u |a_i|
+    fine_t = (2 * (w * bv + v * bw) + 3 * t) / _FM_C
+    fine_a = [((bi + abs(x) * bv) / v + 3 * abs(x)) / _FM_C if v != 0 else _ANY_AXIS for bi, x in zip(b, a)]
     sq = _qscale(q)
     sh = MP.sin(t / 2)
     # at theta = 0 every unit axis is right: the scale must allow the components' whole range (2) in every
@@ -173,18 +186,23 @@ def _fm_theta_axis_scale(R):
     # which is no looser: any axis is right). The scale has no dtype to be exact per dtype (Tolerance.scale
     # takes the inputs only); it must stay finite (in_domain checks scales against the dtype's max).
     # _set_accuracy checks |a| = 1 with the dtype's own u instead.
-    axis = [2 * sq / sh + abs(x) if sh != 0 else _ANY_AXIS for x in aa[1:]]
-    return [2 * sq + t] + axis
+    axis = [2 * sq / sh + abs(x) if sh != 0 else _ANY_AXIS for x in a]
+    return [min(2 * sq + t, fine_t)] + [min(x, y) for x, y in zip(axis, fine_a)]
 
 
 def _fm_rv_scale(R):
-    q = Q._from_matrix(R)
-    aa = aa_of_quat(q)
-    t = aa[0]
+    q, t, a, w, v, bw, bv, b = _fm_parts(R)
     sq = _qscale(q)
     sh = MP.sin(t / 2)
-    k = 2 * (1 + (t / sh if sh != 0 else 2))  # theta / sin(theta/2) -> 2 at 0, pi at pi
-    return [k * sq + 2 * abs(t * x) for x in aa[1:]]
+    ts = t / sh if sh != 0 else 2  # theta / sin(theta/2) -> 2 at 0, pi at pi
+    k = 2 * (1 + ts)
+    if v == 0:
+        a = [MP.mpf(1)] * 3  # r = 0: any direction
+    # componentwise: r_i = theta a_i moves by |a_i| |dtheta| + theta |da_i| (the two above), plus
+    # rotvec.from_quat's 7u |r_i|
+    fine = [(abs(x) * 2 * (w * bv + v * bw) + ts * (bi + abs(x) * bv) + 7 * abs(t * x)) / 8
+            for bi, x in zip(b, a)]
+    return [min(k * sq + 2 * abs(t * x), y) for x, y in zip(a, fine)]
 
 
 def _q_domain(name):
@@ -604,7 +622,9 @@ def _align_scale(a, b):
     n, phi, B = _align_parts(a, b)
     S, V, _ = _sv(phi)
     R = rodrigues(B, S, V)
-    t = 2 * V / S if S != 0 else (MP.mpf(2) if phi != 0 else MP.mpf(0))  # 2 tan(phi/2): B's share
+    # 2 tan(phi/2): B's share; exactly antiparallel (n = 0, phi = pi: mpmath's sin(pi) is 1e-60, not 0)
+    # the defined perpendicular is exact, and the share is 2
+    t = 2 * V / S if n != 0 else (MP.mpf(2) if phi != 0 else MP.mpf(0))
     return [[2 + abs(R[i][j]) + t for j in range(3)] for i in range(3)]
 
 

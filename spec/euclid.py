@@ -140,6 +140,34 @@ def _angle(P, Q):
     return MP.atan2(vnorm(c), MP.mpf(vdot(P, Q).numerator) / vdot(P, Q).denominator)
 
 
+def _angle_condition(P, Q):
+    """sum_i |d alpha / d x_i| |x_i| over the six components: how far rounding each component by u
+    (relatively) moves the angle, in units of u. With c = P x Q != 0 the gradients are
+    -((c x P) / (|c| |P|^2)) and -((c x Q) / (|c| |Q|^2)) (each of length 1/|P|, 1/|Q|: the unit
+    direction in the plane, perpendicular to the vector). Where c = 0 (alpha = 0 or pi) the angle has
+    no gradient; the first-order change is |d_perp|, d_i = dQ_i/|Q| - dP_i/|P| in the box
+    |d_i| <= u (|P_i|/|P| + |Q_i|/|Q|), largest at a corner. At most 2 (each term is at most 1)."""
+    c = vcross(P, Q)
+    nP, nQ = vnorm(P), vnorm(Q)
+    if any(x != 0 for x in c):
+        nc = vnorm(c)
+        return sum(sum(abs(to_mp(g * x)) for g, x in zip(vcross(c, V), V)) / (nc * nV * nV)
+                   for V, nV in ((P, nP), (Q, nQ)))
+    w = [abs(to_mp(p)) / nP + abs(to_mp(q)) / nQ for p, q in zip(P, Q)]
+    unit = [to_mp(p) / nP for p in P]
+    corners = []
+    for s in ((1, 1, 1), (1, 1, -1), (1, -1, 1), (1, -1, -1)):  # -s gives the same |d_perp|
+        d = [si * wi for si, wi in zip(s, w)]
+        along = sum(x * y for x, y in zip(d, unit))
+        corners.append(MP.sqrt(max(sum(x * x for x in d) - along * along, 0)))
+    return max(corners)
+
+
+def _angle_scale(P, Q):
+    alpha = _angle(P, Q)
+    return alpha + min(1, _angle_condition(P, Q))
+
+
 register(Formula(
     id="euclid.angle",
     title="Angle between two vectors, in [0, pi]",
@@ -152,12 +180,19 @@ register(Formula(
     oracle=_angle,
     tolerance=Tolerance(
         c=8.0,
-        condition=r"absolute: kappa = (1 + alpha) / alpha. Rounding the inputs' components by u moves "
-                  r"the angle by up to about u radians, however small alpha is",
+        condition=r"componentwise: kappa = 1 + min(1, k) / alpha, k = \sum_i |\partial\alpha/\partial x_i| "
+                  r"|x_i| over P's and Q's components (relative rounding of each moves alpha by k u). k is "
+                  r"small where alpha is: for P = (1,0,0), Q = (1,t,0) k = 2t, so the bound is relative and a "
+                  r"0 for a tiny nonzero angle fails. k <= 2; at most 1 u of absolute error is allowed anywhere",
         why="the vectors are rescaled by powers of two (exactly); then y = |P x Q| is within "
             "(2 sqrt 2 + 2.5) u |P||Q| and x = P . Q within 3u |P||Q|, so atan2(y, x) moves by at most "
-            "(|x| 5.4u + |y| 3u) |P||Q| / (|P|^2 |Q|^2) <= 6.2u; atan2's own rounding adds about u alpha",
-        scale=lambda P, Q: 1 + _angle(P, Q),
+            "(|x| 5.4u + |y| 3u) |P||Q| / (|P|^2 |Q|^2) <= 6.2u; atan2's own rounding adds about u alpha "
+            "(the 1 in min(1, k)). Finer, the cross product's error is u (|P_i Q_j| + |P_j Q_i|) per "
+            "component; projected on c / |c| it is at most 3 u k |P||Q| (the products P_i Q_j it rounds are "
+            "those k weighs, and c is perpendicular to P), so near 0 and pi the error is a few u k; the "
+            "dot product's 3u relative and atan2's u relative add u alpha each (the alpha). Measured: at "
+            "most 1.8 u (alpha + min(1, k)) on 4000 nearly parallel and antiparallel pairs",
+        scale=_angle_scale,
     ),
     conventions=(C.RADIANS, C.ANGLE_RANGE),
     domain=lambda P, Q: any(x != 0 for x in P) and any(x != 0 for x in Q),

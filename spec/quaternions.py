@@ -461,8 +461,56 @@ def _from_matrix(R):
 FROM_MATRIX_C = 7.0
 
 
+# the entries of R each numerator of Shepperd's branches reads: R21, R12 (a and yz), R02, R20 (b and
+# xz), R10, R01 (c and xy); m reads the diagonal. Per branch, the pair (or "d") behind each component.
+_PAIRS = {"x": ((2, 1), (1, 2)), "y": ((0, 2), (2, 0)), "z": ((1, 0), (0, 1)), "d": ((0, 0), (1, 1), (2, 2))}
+_BRANCH_READS = (("d", "x", "y", "z"), ("x", "d", "z", "y"), ("y", "z", "d", "x"), ("z", "y", "x", "d"))
+
+
+@functools.lru_cache(maxsize=4096)
+def _from_matrix_errors_of(key):
+    R = [list(row) for row in key]
+    A = [[abs(x) for x in row] for row in R]
+    AAA = matmul(A, matmul(transpose(A), A))
+    G = matmul(transpose(R), R)
+    D = [[abs(G[i][j] - (1 if i == j else 0)) for j in range(3)] for i in range(3)]
+    e = max(max(row) for row in D)
+    DD = matmul(A, matmul(D, D)) if e else None
+    f = [[Fraction(3, 2) * AAA[i][j] + 4 * A[i][j] + (3 * DD[i][j] / e if e else 0) for j in range(3)]
+         for i in range(3)]
+    sums = {k: sum(f[i][j] for i, j in ij) for k, ij in _PAIRS.items()}
+    d = [1 + R[0][0] + R[1][1] + R[2][2], 1 + R[0][0] - R[1][1] - R[2][2],
+         1 - R[0][0] + R[1][1] - R[2][2], 1 - R[0][0] - R[1][1] + R[2][2]]
+    q = [abs(x) for x in _from_matrix(R)]
+    out = [MP.mpf(0)] * 4
+    for k in range(4):
+        if d[k] < Fraction(7, 8):  # impl's branch has the largest m >= 1; near a tie, either one
+            continue
+        m = to_mp(d[k])
+        reads = _BRANCH_READS[k]
+        for i in range(4):
+            b = to_mp(sums[reads[i]]) / (2 * MP.sqrt(m)) + q[i] * to_mp(sums["d"]) / (2 * m) + 9 * q[i]
+            out[i] = max(out[i], b)
+    return tuple(out)
+
+
+def from_matrix_errors(R):
+    """impl's error in each component of quat.from_matrix's q, in units of u, from R's entries (the
+    componentwise form of the analysis in quat.from_matrix's tolerance): the Newton-Schulz step's
+    rounding F_ij <= u (1.5 (|R| |R|^T |R|)_ij + 4 |R_ij|) and its second-order term (3/8) (|R| D^2)_ij,
+    D = |R^T R - I| (written as u 3 (|R| D^2)_ij / max D, as max D <= 8u in the domain), then Shepperd's
+    q = N / (2 sqrt m): dq_i <= dN_i / (2 sqrt m) + |q_i| dm / (2m) + 9u |q_i| (its own rounding).
+    Every product of three entries in |R| |R|^T |R|_ij (i != j) has an off-diagonal factor: near the
+    identity (and near a half-turn about an axis) the numerators' errors are as small as the entries
+    they read, and so is the rotation's. The largest over the branches impl may take (m >= 7/8)."""
+    return list(_from_matrix_errors_of(tuple(tuple(to_fraction(x) for x in row) for row in R)))
+
+
 def _from_matrix_scale(R):
-    return [1 + 3 * abs(x) for x in _from_matrix(R)]
+    """The smaller of the two analyses (both bound impl's error): the normwise 6.6u (1 + 3|q_i|) and the
+    componentwise from_matrix_errors (c = 7 taken out of it)."""
+    fine = from_matrix_errors(R)
+    return [min(1 + 3 * abs(x), b / FROM_MATRIX_C) for x, b in zip(_from_matrix(R), fine)]
 
 
 def _from_matrix_domain(dtype):
@@ -493,8 +541,10 @@ register(Formula(
     tolerance=Tolerance(
         c=FROM_MATRIX_C,
         condition="kappa = 1: a rotation by angle alpha moves q by 2 sin(alpha / 4) <= alpha / 2 (an "
-                  "isometry up to that factor); the bound is absolute, per component of the representative "
-                  "of {q, -q} nearest the answer, and 2 |bound| in the geodesic angle",
+                  "isometry up to that factor); per component of the representative of {q, -q} nearest the "
+                  "answer, and 2 |bound| in the geodesic angle. Componentwise where R's entries are small: "
+                  "rounding R_ij by u |R_ij| moves the numerators that read it by as much, so near the "
+                  "identity the vector part's bound is relative (a rotation by 1e-20 is not the identity)",
         why="The oracle: a float R is orthonormal only to within rounding, so it is no rotation and has "
             "no quaternion. The spec's answer is the quaternion of its orthogonal polar factor Q (the "
             "nearest rotation, computed exactly: Newton-Schulz at 200 bits). impl first takes one "
@@ -506,7 +556,9 @@ register(Formula(
             "most 2 max|F| and m by 3 max|F|, so q_i by <= 6.6u + 10u |q_i|; its own rounding (m from three "
             "sums of terms <= 1: 12u absolute, 12u relative as m >= 1, halved by the sqrt; a sum in the "
             "numerator, the sqrt and the division) adds 9u |q_i|. Total 6.6u (1 + 3 |q_i|) per component: "
-            "scale 1 + 3 |q_i|, c = 7",
+            "scale 1 + 3 |q_i|, c = 7. Entry by entry (from_matrix_errors), F_ij's bound and the numerators' "
+            "sums give dq_i <= u (sum_N_i f / (2 sqrt m) + |q_i| sum_m f / (2m) + 9 |q_i|); the scale is the "
+            "smaller of the two, divided by c",
         scale=_from_matrix_scale,
     ),
     conventions=(QUAT_CONVENTION, C.COLUMN_VECTORS),

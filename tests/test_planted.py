@@ -51,7 +51,7 @@ def test_severity_classes(ratio, error, magnitude, severity):
 
 
 def test_a_law_reports_its_worst_case_not_its_first():
-    """Mild (a few times the bound) from the first fixed case on, another rotation at half-turns:
+    """Mild (a few times the bound) on ordinary rotations, another rotation at half-turns:
     run to its first failure, the law sees only the mild error; run in full, it reports the
     half-turn as a wrong answer, and its counterexample, shrunk, stays a wrong answer."""
     law = get_law("rotvec.from_matrix:accuracy")

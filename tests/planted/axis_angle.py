@@ -107,13 +107,27 @@ def _rv_fm_transposed(R):
 
 
 def _rv_fm_mild_then_wrong_at_half_turns(R):
-    """400 u too large everywhere (a few times the bound: at the identity, the first fixed case,
-    too), and another half-turn (the axis' components rotated) wherever tr R = -1."""
+    """200 u |r| too long everywhere (a few times the bound: the bound is relative near the identity),
+    and another half-turn (the axis' components rotated) wherever tr R = -1."""
     r = np.asarray(A.rotvec_from_matrix(R))
     u = np.finfo(r.dtype).eps / 2
-    r = (r + 400 * u * np.maximum(1.0, np.abs(r))).astype(r.dtype)
+    r = (r * (1 + 200 * u)).astype(r.dtype)
     half = np.trace(R, axis1=-2, axis2=-1) <= -1 + 1e-9
     return np.where(half[..., None], r[..., [1, 2, 0]], r)
+
+
+def _rv_fm_snaps_small(R):
+    """impl's r, but 0 below |r| = 1e-14 ('no rotation'): within the old absolute bound (2.3e-14)."""
+    r = np.asarray(A.rotvec_from_matrix(R))
+    return np.where((np.linalg.norm(r.astype(np.float64), axis=-1) < 1e-14)[..., None], 0 * r, r)
+
+
+def _fm_snaps_small(R):
+    """impl's axis and angle, but the identity's [0, e_x] below theta = 1e-14."""
+    aa = np.asarray(A.axis_angle_from_matrix(R))
+    ident = np.zeros_like(aa)
+    ident[..., 1] = 1
+    return np.where((aa[..., :1] < 1e-14), ident, aa)
 
 
 # --- rotation vectors -----------------------------------------------------------------------------
@@ -326,6 +340,8 @@ PLANTED = [
             "theta = acos((tr R - 1)/2), a = vee(R - R^T) / (2 sin theta): sqrt(u) near 0, 0/0 at 0 and pi"),
     Planted("aa_from_matrix_no_sign_fix", FM, _fm_no_sign_fix, (f"{FM}:accuracy", f"{FM}:matches_quaternion"),
             "theta = 2 atan2(|v|, w) with w signed (the defined axis e_x kept): angles in (pi, 2 pi] where quat.from_matrix gives w < 0"),
+    Planted("aa_from_matrix_snaps_small", FM, _fm_snaps_small, (f"{FM}:accuracy",),
+            "the identity's [0, e_x] for every rotation below 1e-14 rad (an absolute bound passes it)"),
     Planted("aa_from_matrix_unchecked", FM, _unchecked(A._aa_from_matrix_core), (f"{FM}:rejects",),
             "no orthonormality or det check: a reflection gets an axis and an angle"),
     nan_swallowed(FM),
@@ -383,6 +399,8 @@ PLANTED = [
             _rv_fm_mild_then_wrong_at_half_turns, ("rotvec.from_matrix:accuracy",),
             "a few times the bound everywhere and another rotation at half-turns: reported at a half-turn, "
             "as a wrong answer (tests/test_planted.py)"),
+    Planted("rotvec_from_matrix_snaps_small", "rotvec.from_matrix", _rv_fm_snaps_small,
+            ("rotvec.from_matrix:accuracy",), "0 for every rotation below 1e-14 rad (an absolute bound passes it)"),
     Planted("rotvec_from_matrix_unchecked", "rotvec.from_matrix", _unchecked(A._rv_from_matrix_core),
             ("rotvec.from_matrix:rejects",), "no orthonormality or det check"),
     nan_swallowed("rotvec.from_matrix"),

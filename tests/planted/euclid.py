@@ -69,6 +69,16 @@ def _angle_arccos_clipped(P, Q):
     return np.clip(_angle_seed_arccos(P, Q), 0, np.pi)
 
 
+def _angle_parallel_snap(P, Q):
+    """atan2(|P x Q|, P . Q), but "parallel" (0 or pi) below a relative threshold of u: right to
+    within u absolutely, wrong by 100% relatively for every smaller angle."""
+    c = np.cross(P, Q)
+    s, d = np.sqrt(np.sum(c * c, axis=-1)), np.sum(P * Q, axis=-1)
+    a = np.arctan2(s, d)
+    snap = s <= np.finfo(P.dtype).eps / 2 * np.sqrt(np.sum(P * P, axis=-1) * np.sum(Q * Q, axis=-1))
+    return np.where(snap, np.where(d >= 0, 0.0, np.pi), a).astype(P.dtype)
+
+
 def _angle_signed_2d(P, Q):
     c = np.cross(P, Q)
     return np.arctan2(c[..., 2], np.sum(P * Q, axis=-1))  # the z component as if in 2D: signed
@@ -172,6 +182,8 @@ PLANTED = [
             ("float32", "float64"), erratum="seed-angle-arccos"),
     Planted("angle_arccos_clipped", "euclid.angle", _angle_arccos_clipped, ("euclid.angle:accuracy",),
             "arccos with clipping: no NaN, still inaccurate near 0 and pi"),
+    Planted("angle_parallel_snap", "euclid.angle", _angle_parallel_snap, ("euclid.angle:accuracy",),
+            "0 or pi below |P x Q| = u |P||Q|: within u absolutely (the old bound), but a tiny nonzero angle is not 0"),
     Planted("angle_signed_2d", "euclid.angle", _angle_signed_2d,
             ("euclid.angle:symmetric_and_in_range", "euclid.angle:accuracy"),
             "atan2 of the z component only: a signed 2D angle"),

@@ -135,6 +135,13 @@ def _fm_transposed(R):
     return np.asarray(Q.quat_from_matrix(np.swapaxes(R, -1, -2)))  # the seed's row-vector matrix read back
 
 
+def _fm_snaps_small(R):
+    """impl's q, but the identity [1, 0, 0, 0] where |v| < 1e-15 (within the old absolute bound)."""
+    q = np.asarray(Q.quat_from_matrix(R))
+    small = np.linalg.norm(q[..., 1:].astype(np.float64), axis=-1) < 1e-15
+    return np.where(small[..., None], np.array([1, 0, 0, 0], dtype=q.dtype), q)
+
+
 def _fm_unchecked(R):
     """Shepperd without the checks: a reflection (det -1) or a scaled matrix gets some quaternion."""
     d = np.stack([1 + np.trace(R, axis1=-2, axis2=-1), 1 + R[..., 0, 0] - R[..., 1, 1] - R[..., 2, 2],
@@ -227,6 +234,8 @@ PLANTED = [
             "reads R as the seed's transposed matrix: returns the conjugate, the inverse rotation"),
     Planted("from_matrix_acos", "quat.from_matrix", _fm_acos, ("quat.from_matrix:accuracy",),
             "angle = acos((tr R - 1) / 2), axis = skew part / (2 sin angle): no digits near 0 and pi"),
+    Planted("from_matrix_snaps_small", "quat.from_matrix", _fm_snaps_small, ("quat.from_matrix:accuracy",),
+            "the identity for every rotation below 2e-15 rad (an absolute bound passes it)"),
     Planted("from_matrix_unchecked", "quat.from_matrix", _fm_unchecked, ("quat.from_matrix:rejects",),
             "no orthonormality or det check: a reflection or a scaled matrix silently gets a quaternion"),
     nan_swallowed("quat.from_matrix"),
