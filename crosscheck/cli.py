@@ -382,11 +382,23 @@ def cmd_vectors_export(args) -> int:
         if not args.quiet and sys.stderr.isatty():
             print(f"\r{i + 1}/{n} {fid}"[:100].ljust(100), end="", file=sys.stderr, flush=True)
 
-    paths = V.export(out, args.id, progress, memo_dir=args.memo)
+    from .lint import LintError
+
+    try:
+        paths = V.export(out, args.id, progress, memo_dir=args.memo)
+    except LintError as e:
+        if not args.quiet and sys.stderr.isatty():
+            print("\r" + " " * 100 + "\r", end="", file=sys.stderr)
+        print(f"error: {e}\n(the files are written, to be read; the export failed)", file=sys.stderr)
+        return EXIT_VIOLATION
     if not args.quiet and sys.stderr.isatty():
         print("\r" + " " * 100 + "\r", end="", file=sys.stderr)
     n = sum(json.loads(p.read_text())["numberOfTests"] for p in paths)
     print(f"wrote {len(paths)} vectors files ({n} tests) and schema.json to {out} in {time.time() - t0:.0f}s")
+    if V.LINT_KNOWN:
+        ids = sorted({p.split(" ", 1)[0] for p in V.LINT_KNOWN})
+        print(f"tolerance lint: {len(V.LINT_KNOWN)} tests of {len(ids)} IDs still accept a wrong answer, known and "
+              f"listed in crosscheck/lint.py KNOWN ({', '.join(ids)})")
     return EXIT_OK
 
 

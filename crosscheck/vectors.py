@@ -25,6 +25,7 @@ import numpy as np
 from cgconform.properties.accuracy import flat as _flat
 from cgconform.properties.law import SEVERITIES, severity_rank, worse_key
 
+from . import lint as L
 from .inputs import InputFileError, read_json, schema_error, validator
 
 SCHEMA_NAME = "cgconform-vectors"
@@ -75,6 +76,10 @@ NOTES = {
     "NotFinite": ("BadInput", "an infinite input"),
     "BadChoice": ("BadInput", "an unknown choice (an Euler sequence no convention has)"),
     "NaNInput": ("NaN", "a NaN among the inputs: NaN must come out (or an error, where the spec says raise)"),
+    "IllConditioned": ("IllConditioned", "the tolerance admits a standard wrong answer (named in the comment) that "
+                                         "rounding the inputs by u reaches: the problem cannot tell it from the "
+                                         "right one; the test still requires a finite answer within the tolerance "
+                                         "(crosscheck/lint.py)"),
 }
 
 EQUIVALENCES = {
@@ -529,7 +534,7 @@ def build(formula, memo=None) -> dict:
     from cgconform.impl.core import correctly_rounded
 
     literals = _literals(formula)
-    groups, tc, seen = [], 0, set()
+    groups, tc, seen, linted = [], 0, set(), []
     for dtype_name in DTYPES:
         dtype = np.dtype(dtype_name)
         by_law: dict = {}
@@ -545,21 +550,67 @@ def build(formula, memo=None) -> dict:
                     continue
             # the literal versions check no input, so bad input and NaN say nothing of the erratum; they
             # run with correctly rounded elementary functions, so that the flag is the same everywhere
+            passed = []  # the literal answers this test accepts: the lint asks if they are rounding
             for key_, target in (literals if test["result"] != "invalid" else []):
                 with correctly_rounded():
-                    failed = run_test(target, formula, test, dtype_name).status == "fail"
-                if failed:
+                    o = run_test(target, formula, test, dtype_name)
+                if o.status == "fail":
                     test["flags"] = sorted(set(test["flags"]) | {"Erratum"})
                     test["comment"] += f"; the seed as written ({key_}) fails here"
+                elif o.status == "pass" and isinstance(o.answer, list):
+                    passed.append((key_, _nest(unnum, o.answer)))
+            if test["result"] != "invalid":
+                f32 = _float32_part(formula, origin, case, test, dtype, key, memo)
+                linted.append((test, dtype_name, lambda t=test, d=dtype_name, f=f32, p=passed:
+                               L.wrong_answers(formula, t, d, f, p), [formula.id, dtype.name, origin, key]))
             seen.add((law_name, dtype_name, key))
             by_law.setdefault(law_name, []).append(test)
         for law_name, tests in by_law.items():
             for t in tests:
                 tc += 1
                 t["tcId"] = tc
-            groups.append({"dtype": dtype_name, "law": f"{formula.id}:{law_name}", "type": _group_type(tests),
-                           "tests": [_ordered(t) for t in tests]})
-    return _header(formula, groups, tc)
+            groups.append((dtype_name, law_name, tests))
+    problems = []
+    for test, d, wrong, mkey in linted:
+        found, excused = L.lint_test(formula, test, d, wrong(), _reach(formula, test, d, mkey, memo))
+        problems += found
+        if excused:
+            test["flags"] = sorted(set(test["flags"]) | {"IllConditioned"})
+            test["comment"] += f"; within its inputs' rounding of: {', '.join(excused)}"
+    groups = [{"dtype": d, "law": f"{formula.id}:{law_name}", "type": _group_type(tests),
+               "tests": [_ordered(t) for t in tests]} for d, law_name, tests in groups]
+    doc = _header(formula, groups, tc)
+    if problems:
+        raise L.LintError(problems, doc)
+    return doc
+
+
+def _reach(formula, test, dtype_name, mkey, memo):
+    """The lint's input-rounding reach of a test (exact: memoised), as a callable."""
+    def reach():
+        hit = memo.get("input-rounding-reach", mkey) if memo is not None else None
+        if hit is not None:
+            return hit["reach"]
+        r = L.input_rounding_reach(formula, test, dtype_name)
+        if memo is not None:
+            memo.put("input-rounding-reach", mkey, {"reach": r})
+        return r
+
+    return reach
+
+
+def _float32_part(formula, origin, case, test, dtype, key, memo):
+    """The lint's float32 answer to a float64 test (an exact part: memoised as the test is)."""
+    if dtype != np.float64:
+        return None
+    mkey = [formula.id, dtype.name, origin, key]
+    hit = memo.get("float32-answer", mkey) if memo is not None else None
+    if hit is not None:
+        return hit["answer"]
+    answer = L.float32_answer(formula, test)
+    if memo is not None:
+        memo.put("float32-answer", mkey, {"answer": answer})
+    return answer
 
 
 def _exact_part(formula, origin, case, dtype, key, memo) -> dict | None:
@@ -726,18 +777,34 @@ def export(out: Path, ids=None, progress=None, memo_dir=None) -> list[Path]:
     paths = []
     formulas = [f for f in all_formulas() if not ids or f.id in ids]
     memo = Memo(memo_dir) if memo_dir else None
+    problems, known = [], []
     try:
         for i, f in enumerate(formulas):
             if progress:
                 progress(i, len(formulas), f.id)
             p = out / f"{f.id}.json"
             with np.errstate(all="ignore"):  # the regime flags take norms of huge inputs
-                write(build(f, memo), p)
+                try:
+                    doc = build(f, memo)
+                except L.LintError as e:  # written all the same, to be read; the export fails
+                    errors, listed = L.check_known(e.problems, {f.id})
+                    problems += errors
+                    known += listed
+                    doc = e.doc
+                else:
+                    problems += L.check_known([], {f.id})[0]
+                write(doc, p)
             paths.append(p)
     finally:
         if memo is not None:
             memo.close()
+    if problems:
+        raise L.LintError(problems)
+    LINT_KNOWN[:] = known  # what the export leaves to KNOWN, for the command to report
     return paths
+
+
+LINT_KNOWN: list = []
 
 
 # --- reading and judging ------------------------------------------------------------------------
@@ -942,8 +1009,8 @@ def judge(formula, test, got, dtype_name, flush: bool = False) -> float | None:
             e = abs(Fraction(h) - Fraction(w))
             inside = inside and e <= Fraction(b)  # decided exactly; the ratio is for the report
             r = _ratio(e, Fraction(b))
-            if r > worst or i == 0:
-                worst, at, err = r, i, float(e)
+            if r > worst or i == 0:  # |error| may pass the largest float (+-1e308 answered for -+1e308)
+                worst, at, err = r, i, _ratio(e, Fraction(1))
         worst = min(worst, 1.0) if inside else max(worst, math.nextafter(1.0, math.inf))
         if worst < best:
             best = Measured(worst, err, tol[at], magnitude=abs(float(want[at])))

@@ -13,7 +13,7 @@ import itertools
 from fractions import Fraction
 
 from . import conventions as C
-from .exact import MP, fmt, to_fraction, unit_roundoff, vabs, vcross, vdot, vnorm, vsub
+from .exact import MP, fmt, to_fraction, to_mp, unit_roundoff, vabs, vcross, vdot, vnorm, vsub
 from .formula import Arg, Erratum, Formula, Output, Tolerance, register
 
 SEC_PLANE_PARAM = "Parametric equation of a plane: 1) two vectors P, Q inside the plane and a point A"
@@ -474,7 +474,14 @@ def _line_distance(Q, B, w):
 
 
 def _line_distance_scale(Q, B, w):
-    return to_fraction(vnorm(Q) + vnorm(B) + vnorm(vsub(Q, B)))
+    # v = Q - B is one correctly rounded subtraction per component at exact inputs (u |v_i|, however Q
+    # and B cancel): |Q| + |B| was the sensitivity to inputs already off by u, which the laws and the
+    # vectors do not assume (the tolerance lint found it admitting 0 for a distance of 2). The rounding
+    # of v and of w x v's products is componentwise: T_k = |w_i v_j| + |w_j v_i|, exact where w is on
+    # an axis. Scale |T|_2 + dist
+    v = vsub(Q, B)
+    T = [abs(w[(k + 1) % 3] * v[(k + 2) % 3]) + abs(w[(k + 2) % 3] * v[(k + 1) % 3]) for k in range(3)]
+    return to_fraction(vnorm(T) + to_mp(_line_distance(Q, B, w)))
 
 
 register(Formula(
@@ -491,12 +498,13 @@ register(Formula(
     oracle=_line_distance,
     tolerance=Tolerance(
         c=10.0,
-        condition=r"kappa = (|Q| + |B| + |v|) / dist: perturbing Q and B by u moves v, hence the "
-                  r"distance, by up to u(|Q| + |B|), and perturbing w by u moves it by up to u|v| "
-                  r"(infinite on the line, where the distance is 0)",
-        why="v = Q - B rounds by u|v_i|; each component of w x v then carries 2u of its two products "
-            "and u of their difference, so |fl(w x v) - w x v| <= 3 sqrt(2) u |w||v| ~ 4.25u|v|; the "
-            "scaled norm adds 5u of the distance (<= |v|): 9.3u|v| <= 9.3u of the scale. Six "
+        condition=r"kappa = (|T| + dist) / dist, T_k = |w_i v_j| + |w_j v_i| (the products in w x v): v = Q - B "
+                  r"from exact inputs is within u|v_i| (one correctly rounded subtraction, however Q and B "
+                  r"cancel), and rounding v or w by u moves w x v by u T componentwise (infinite on the "
+                  r"line, where the distance is 0)",
+        why="v = Q - B rounds by u|v_i|, which moves component k of w x v by u T_k; its two products "
+            "round by u T_k and their difference by u of it: |fl(w x v) - w x v| <= 3u |T|_2; the scaled "
+            "norm adds 5u of the distance: 8u (|T| + dist), c = 10. Six "
             "products may underflow (sqrt(3) eta in the norm). Pythagoras "
             "sqrt(|v|^2 - (w.v)^2) cancels and is off by ~u|v|^2/dist",
         scale=_line_distance_scale,

@@ -249,7 +249,13 @@ def look_at_angle(eye, target, up):
 
 
 def _look_at_scale(eye, target, up):
-    k, sn = look_at_angle(eye, target, up)
+    # f = (T - E) / |T - E| at exact inputs: T - E is one correctly rounded subtraction per
+    # component (relative error u, however T and E cancel), so f's direction has no kappa; the
+    # kappa of look_at_angle is the sensitivity to inputs that already carry errors, which the
+    # vectors and laws do not assume (they judge at the floats given). Issue 14 measured the
+    # bound with kappa: tolerances of 8134 on entries of size <= 1, a left-handed answer passing.
+    _, sn = look_at_angle(eye, target, up)
+    k = 1
     e = vnorm(eye)
     m = MP.mpf
     return [[4 * k / sn] * 3 + [m(4.5) * k * e / sn],
@@ -301,12 +307,13 @@ register(Formula(
     oracle=_look_at,
     tolerance=Tolerance(
         c=6.0,
-        condition=r"kappa = (|T| + |E|)/|T - E| for f (the relative error of T - E when T and E are "
-                  r"perturbed by u), times 1/sin(phi) for s and u, phi = angle(T - E, up) (a small "
+        condition=r"kappa = 1 for f (T - E from exact inputs: one correctly rounded subtraction, relative "
+                  r"error u, however T and E cancel; (|T| + |E|)/|T - E| would be the sensitivity to inputs "
+                  r"that carry errors already), times 1/sin(phi) for s and u, phi = angle(T - E, up) (a small "
                   r"error in f turns f x up by up to that much more); the translations add |E|",
-        why="f: |fl(T-E) - (T-E)| <= u|T-E| <= u kappa |T-E|, so the direction is off by 2u kappa, "
-            "and normalising (2.5u norm + u division) adds 3.5u: theta_f <= 5.5 u kappa, within 6 u "
-            "kappa. s = normalize(f x up'): the cross product is off by (theta_f + 4.25u)|up'| "
+        why="f: |fl(T-E) - (T-E)| <= u|T-E| componentwise, so the direction is off by 2u, "
+            "and normalising (2.5u norm + u division) adds 3.5u: theta_f <= 5.5 u, within 6 u "
+            "(kappa = 1 in what follows). s = normalize(f x up'): the cross product is off by (theta_f + 4.25u)|up'| "
             "(3 sqrt(2) u of its products), its direction by twice that over |f x up'| = sin(phi)|up'|, "
             "plus 3.5u to normalise: theta_s <= 23 u kappa / sin(phi) < 6 * 4. u = s x f: theta_s + "
             "theta_f + 4.25u + theta_s theta_f < 6 * 6.5 u kappa/sin(phi). Translations -s.E, -u.E, "

@@ -448,3 +448,70 @@ def test_the_lint_sees_platform_arithmetic(tmp_path):
                  "w = np.sqrt(2.0) + math.sqrt(2.0)\n")
     hits = _platform_arithmetic(p)
     assert [h.split(": ", 1)[1] for h in hits] == ["np.arccos", "math.sin", "@ (BLAS)", "np.linalg"]
+
+
+# --- the tolerance lint ------------------------------------------------------------------------------
+
+def _a_test(fid, dtype, where):
+    doc = json.loads((VEC / f"{fid}.json").read_text())
+    for g in doc["testGroups"]:
+        if g["dtype"] == dtype:
+            for t in g["tests"]:
+                if t["result"] != "invalid" and where(t):
+                    return t
+    raise AssertionError(f"no such test in {fid}")
+
+
+def test_the_lint_fails_a_deliberately_loose_tolerance():
+    """A well-conditioned test of rotation.x passes the lint; its tolerance widened to 2^10 admits the
+    transpose (the inverse rotation) and the identity, which the lint reports by name; the input-rounding
+    reach does not excuse them (the problem is well-conditioned)."""
+    from cgconform.crosscheck import lint as L
+
+    f = get("rotation.x")
+    t = _a_test("rotation.x", "float64", lambda t: "equivalence" not in t
+                and "IllConditioned" not in t["flags"] and 0.3 < abs(V.unnum(t["expected"][1][2])) < 0.9)
+    wrong = L.wrong_answers(f, t, "float64")
+    found, excused = L.lint_test(f, t, "float64", wrong, lambda: L.input_rounding_reach(f, t, "float64"))
+    assert not found and not excused, found
+    loose = dict(t, tolerance=[[2.0 ** 10 for _ in row] for row in t["tolerance"]])
+    found, excused = L.lint_test(f, loose, "float64", wrong, lambda: L.input_rounding_reach(f, loose, "float64"))
+    assert any("the transpose passes" in p for p in found) and any("the identity passes" in p for p in found), found
+    assert not excused
+
+
+def test_the_lint_excuses_only_what_the_inputs_rounding_reaches():
+    """rotation.x at the largest float: rounding the angle by u moves sin and cos anywhere, so every
+    wrong answer is within reach (the test is flagged IllConditioned, and still asks for a finite answer)."""
+    from cgconform.crosscheck import lint as L
+
+    f = get("rotation.x")
+    t = _a_test("rotation.x", "float64", lambda t: "IllConditioned" in t["flags"])
+    assert "within its inputs' rounding of" in t["comment"]
+    wrong = L.wrong_answers(f, t, "float64")
+    found, excused = L.lint_test(f, t, "float64", wrong, lambda: L.input_rounding_reach(f, t, "float64"))
+    assert not found and excused
+    with pytest.raises(Exception):
+        V.judge(f, t, np.full((3, 3), np.nan), "float64")
+
+
+def test_the_known_lint_list_is_strict():
+    """An ID on crosscheck/lint.py's KNOWN list that lints clean is an error (the list only shrinks),
+    and a finding of an ID not on it is one."""
+    from cgconform.crosscheck import lint as L
+
+    fid = next(iter(L.KNOWN))
+    errors, known = L.check_known([], {fid})
+    assert errors and "take it off the list" in errors[0]
+    errors, known = L.check_known(["quat.to_matrix tcId 1 (float64): the identity passes its tolerance"], set())
+    assert errors and not known
+
+
+def test_a_zero_for_a_tiny_angle_fails_the_vectors():
+    """The relative bounds (issue 14): a tiny nonzero angle answered 0 fails euclid.angle's vectors,
+    rotvec.from_matrix's near the identity too."""
+    for fid in ("euclid.angle", "rotvec.from_matrix"):
+        f = get(fid)
+        t = _a_test(fid, "float64", lambda t: 0 < max(abs(V.unnum(x)) for x in np.ravel(t["expected"])) < 1e-17)
+        with pytest.raises(Exception):
+            V.judge(f, t, np.zeros(np.shape(t["expected"])), "float64")
