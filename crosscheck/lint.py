@@ -246,12 +246,13 @@ def wrong_answers(formula, test, dtype_name, f32=None, literal_answers=()) -> li
 # its bound (issue 14, item 2). Their findings are printed by the export, not raised; every other ID's
 # are export errors, and an ID listed here that lints clean is one too (take it off the list).
 KNOWN = {
-    "rotation.align": "normwise axis condition u / sin(phi) near antiparallel, where the axis a x b is "
-                      "determined componentwise (exact zeros, Dekker products): tolerances of 2e8",
-    "axis_angle.interpolate": "the same normwise condition of the great circle's axis B near antiparallel axes",
-    "euler.to_quat": "the scale is the Hamilton product of the three factors' scales, so their argument "
-                     "shares multiply (t1 t3 u, second order): 1.7e-6 at angles of 6e4",
-    "euler.to_matrix": "as euler.to_quat, the factors' argument shares multiplied",
+    "rotation.align": "near antiparallel (sin phi ~ 1e-6 and below) the axis is ill-conditioned and the bound's "
+                      "1/sin phi is the problem's, but the first-order reach of the inputs' rounding, measured one "
+                      "component at a time, falls short of it",
+    "axis_angle.interpolate": "as rotation.align, for the great circle's axis B near antiparallel axes",
+    "euler.to_quat": "angles where u |t| nears 1 (7.7e6 in float32): the first-order reach of the angle's "
+                     "rounding falls short of the argument share the bound allows",
+    "euler.to_matrix": "as euler.to_quat (6.9e16 in float64)",
     "rotvec.to_matrix": "the argument share |t sin t| u on K^2's entries is not capped at the 2 |K^2_ij| that "
                         "1 - cos t can move by: for |r| = 1e121 a tolerance of 1e93 on an entry within 1e-12 of 1",
     "axis_angle.to_matrix": "as rotvec.to_matrix, the argument share uncapped",

@@ -492,6 +492,16 @@ def defined_perpendicular(a):
     return [to_mp(x) / n for x in c]
 
 
+def cross_terms(a, b):
+    """T_k = |a_i b_j| + |a_j b_i|, the products component k of a x b rounds (mpf): its componentwise
+    error is u T_k. None where a nonzero product is below 2^-100, where an underflow's absolute error
+    (in float32 below 2^-126) would not be relative to it."""
+    prods = [[abs(to_mp(a[(k + 1) % 3] * b[(k + 2) % 3])), abs(to_mp(a[(k + 2) % 3] * b[(k + 1) % 3]))] for k in range(3)]
+    if any(0 < p < MP.mpf(2) ** -100 for pair in prods for p in pair):
+        return None
+    return [p + q for p, q in prods]
+
+
 def _interp_parts(a1, a2, k):
     """(c, n, phi, B, w) exactly: c = a1 x a2, n = |c|, phi = atan2(n, a1 . a2), B = c / n (the
     defined perpendicular where c = 0), w = B x a1."""
@@ -520,8 +530,14 @@ def _interpolate_scale(a1, theta1, a2, theta2, k):
     k = to_mp(k)
     kp = k * phi
     sk = abs(MP.sin(kp))
-    # B's error is |dc| / n (|dc| <= 2u); where c = 0 the defined perpendicular (|a1 x e_m| >= sqrt(2/3))
-    cond = sk / n if n != 0 else (sk * 2 if phi != 0 else 0)
+    # B's error is |dc| / n (|dc| <= 2u, and <= 2u |T|, T_k = |a1_i a2_j| + |a1_j a2_i| the products
+    # a1 x a2 rounds: small where exact zeros keep the axis, as rotation.align); where c = 0 the
+    # defined perpendicular (|a1 x e_m| >= sqrt(2/3))
+    if n != 0:
+        T = cross_terms(a1, a2)
+        cond = sk * (min(1, MP.sqrt(sum(x * x for x in T))) if T is not None else 1) / n
+    else:
+        cond = sk * 2 if phi != 0 else 0
     ak = _interpolate(a1, theta1, a2, theta2, k)[1:]
     st = abs((1 - k) * to_mp(theta1)) + abs(k * to_mp(theta2))
     return [st] + [(abs(to_mp(x)) + abs(y)) * (1 + kp) + cond + abs(z) for x, y, z in zip(a1, w, ak)]
@@ -622,9 +638,16 @@ def _align_scale(a, b):
     n, phi, B = _align_parts(a, b)
     S, V, _ = _sv(phi)
     R = rodrigues(B, S, V)
-    # 2 tan(phi/2): B's share; exactly antiparallel (n = 0, phi = pi: mpmath's sin(pi) is 1e-60, not 0)
-    # the defined perpendicular is exact, and the share is 2
-    t = 2 * V / S if n != 0 else (MP.mpf(2) if phi != 0 else MP.mpf(0))
+    # B's share, (1 - cos phi) times B's error in units of u: normwise 2 / sin(phi) (2 tan(phi/2) in
+    # all), componentwise 2 |T| / |c|, T_k = |a_i b_j| + |a_j b_i| the products a x b rounds (exact zeros
+    # and small products keep the axis: the tolerance lint found 2e8 allowed where a x b is exact);
+    # the smaller. Exactly antiparallel (n = 0, phi = pi: mpmath's sin(pi) is 1e-60, not 0) the defined
+    # perpendicular is exact, and the share is 2
+    if n != 0:
+        T = cross_terms(a, b)
+        t = V * (min(2 / S, 2 * MP.sqrt(sum(x * x for x in T)) / n) if T is not None else 2 / S)
+    else:
+        t = MP.mpf(2) if phi != 0 else MP.mpf(0)
     return [[2 + abs(R[i][j]) + t for j in range(3)] for i in range(3)]
 
 
@@ -640,8 +663,10 @@ register(Formula(
     oracle=_align,
     tolerance=Tolerance(
         c=8.0,
-        condition=r"absolute: 2 + |R_{ij}| + 2 tan(phi/2) (the axis a x b / |a x b| is ill-conditioned near "
-                  r"antiparallel: its error |dc| / |c| is multiplied by 1 - cos phi ~ 2)",
+        condition=r"absolute: 2 + |R_{ij}| + (1 - cos phi) min(2 / sin phi, 2 |T| / |a x b|), T_k = |a_i b_j| + "
+                  r"|a_j b_i| (the axis a x b / |a x b| is ill-conditioned near antiparallel, normwise by 1/sin phi, "
+                  r"componentwise by |T| / |a x b|, which exact zeros keep small: its error is multiplied by "
+                  r"1 - cos phi ~ 2)",
         why="a, b scaled exactly by powers of two; c = a x b from exact (Dekker) products, within 2u |c_i| + "
             "2u^2 |a||b|, a . b within 3u |a||b|, so phi within 6u; B = c / |c| within 4u + 4u^2 / sin phi "
             "(impl is that accurate; the bound keeps the problem's condition, a relative perturbation u of a "

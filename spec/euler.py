@@ -109,8 +109,17 @@ def _elementary_scale(axis, angle):
 
 
 def _to_matrix_scale(angles, seq):
-    A, B, Cm = [_elementary_scale(ax, a) for ax, a in _factors(angles, seq)]
-    return matmul(matmul(A, B), Cm)
+    """sum_k |R_0| .. S_k .. |R_2| (first order: one factor's scale at a time). The product S_0 S_1 S_2
+    multiplied the factors' argument shares together (|angle_0| |angle_2| u, second order): the
+    tolerance lint found it admitting the transpose at angles of 6e4."""
+    fs = _factors(angles, seq)
+    S = [_elementary_scale(ax, a) for ax, a in fs]
+    R = [[[abs(x) for x in row] for row in rotation3(ax, a)] for ax, a in fs]
+    def factor(k, j):  # term k takes factor j's scale where j = k, its magnitudes elsewhere
+        return S[j] if j == k else R[j]
+
+    terms = [matmul(matmul(factor(k, 0), factor(k, 1)), factor(k, 2)) for k in range(3)]
+    return [[sum(t[i][j] for t in terms) for j in range(3)] for i in range(3)]
 
 
 def _axis_quat(axis, angle):
@@ -135,8 +144,16 @@ def _to_quat(angles, seq):
 
 
 def _to_quat_scale(angles, seq):
-    a, b, c = [_axis_quat_scale(ax, t) for ax, t in _factors(angles, seq)]
-    return _mul_scale(_mul_scale(a, b), c)
+    """sum_k |q_0| x .. scale_k .. x |q_2| (Hamilton products of the magnitudes; first order, as for
+    euler.to_matrix: the product of the three scales multiplied the argument shares together)."""
+    fs = _factors(angles, seq)
+    S = [_axis_quat_scale(ax, t) for ax, t in fs]
+    A = [[abs(x) for x in _axis_quat(ax, t)] for ax, t in fs]
+    def factor(k, j):
+        return S[j] if j == k else A[j]
+
+    terms = [_mul_scale(_mul_scale(factor(k, 0), factor(k, 1)), factor(k, 2)) for k in range(3)]
+    return [sum(t[i] for t in terms) for i in range(4)]
 
 
 # --- rotation -> angles (exact) -------------------------------------------------------------------
@@ -352,8 +369,9 @@ GENERAL_ROTATION_EXAMPLES = _general_rotation_examples()
 TO_MATRIX_WHY = ("impl multiplies chapter 4's three elementary rotations (cos and sin within an ulp each with "
                  "the backward-stable share |angle| |R'| u: |R_k hat - R_k| <= 2u S_k entrywise, S_k = |R_k| + "
                  "|angle_k| |R_k'|) in the order of the product, by two 3x3 products. First order: "
-                 "sum_k 2u |R_0| .. S_k .. |R_2| <= 6u S_0 S_1 S_2 (|R_k| <= S_k), and each product's dot "
-                 "products (three terms) gamma_3 ~ 3u of |A||B|: 6u more. c = 13 covers 12u with room for "
+                 "sum_k 2u |R_0| .. S_k .. |R_2| (the scale: one factor's S_k at a time; the product S_0 S_1 S_2 "
+                 "would multiply the argument shares), and each product's dot products (three terms) gamma_3 ~ "
+                 "3u of |A||B|: 6u |R_0||R_1||R_2| more, <= 2u of the scale. c = 13 covers 12u with room for "
                  "second-order terms, and the few underflowing products (eta / 2 each, weighted by entries <= 1)")
 
 register(Formula(
@@ -368,8 +386,8 @@ register(Formula(
     oracle=_to_matrix,
     tolerance=Tolerance(
         c=13.0,
-        condition=r"kappa_{ij} = (S_0 S_1 S_2)_{ij} / |R_{ij}|, S_k = |R_k| + |angle_k| |R_k'| (chapter 4's "
-                  r"elementary scales, multiplied in the product's order)",
+        condition=r"kappa_{ij} = (\sum_k |R_0| .. S_k .. |R_2|)_{ij} / |R_{ij}|, S_k = |R_k| + |angle_k| |R_k'| "
+                  r"(chapter 4's elementary scales, one at a time, in the product's order)",
         why=TO_MATRIX_WHY,
         scale=_to_matrix_scale,
     ),
@@ -461,8 +479,8 @@ register(Formula(
 
 TO_QUAT_WHY = ("impl forms the three half-angle quaternions [cos(t/2), sin(t/2) e_axis] (quat.from_axis_angle's "
                "analysis: within 3u of its scale per component) and multiplies them in the product's order with "
-               "Hamilton's product. First order 3 x 3u of the product of scales T = |q_0| x |q_1| x |q_2| "
-               "(_mul_scale twice; |q_k| <= its scale); the first product of two axis quaternions has one nonzero "
+               "Hamilton's product. First order 3u of T = sum_k |q_0| x .. scale_k .. x |q_2| (one factor's "
+               "scale at a time, _mul_scale twice; T >= 3 |q_0| x |q_1| x |q_2|); the first product of two axis quaternions has one nonzero "
                "term per component (exact but for one rounding, u), the second two (gamma_2, 2u): 12u, c = 13")
 
 register(Formula(
@@ -477,8 +495,8 @@ register(Formula(
     oracle=_to_quat,
     tolerance=Tolerance(
         c=13.0,
-        condition=r"kappa_i = T_i / |q_i|, T the Hamilton product of the three half-angle quaternions' scales "
-                  r"(|c| + h|s|, |s| + h|c|) with every term added",
+        condition=r"kappa_i = T_i / |q_i|, T = \sum_k the Hamilton product (every term added) of the three "
+                  r"half-angle quaternions' magnitudes with the k-th one's scale (|c| + h|s|, |s| + h|c|)",
         why=TO_QUAT_WHY,
         scale=_to_quat_scale,
     ),
