@@ -40,6 +40,7 @@ FINDINGS = [
     ("axis_angle.to_matrix:accuracy", "float64", "mat4.fromRotation's t = 1 - cos(rad) is 0 for small angles"),
     ("axis_angle.to_matrix:accuracy", "float32", "mat4.fromRotation's t = 1 - cos(rad) is 0 for small angles"),
     ("euclid.angle:accuracy", "float64", "vec3.angle: acos of the cosine (and overflowing sqrt of squares)"),
+    ("euclid.angle:accuracy", "float32", "vec3.angle: acos of the cosine, 2.1e-8 for an angle of 8.9e-16 (relative bound)"),
     ("euclid.normalize:accuracy", "float64", "vec3.normalize: the squares over- or underflow"),
     ("quat.inverse:accuracy", "float64", "quat.invert: the squared norm over- or underflows"),
     ("quat.slerp:accuracy", "float64", "quat.slerp: acos of the dot, and unnormalised lerp below 1e-6"),
@@ -133,14 +134,17 @@ def test_findings_fail_without_the_findings_list(tmp_path):
 
 @pytest.mark.parametrize("bug", sorted(BUGS))
 def test_planted_bug_is_caught(tmp_path, bug):
+    """The planted mapping fails tests of its group that gl-matrix's own mapping passes (the group may
+    hold a finding of gl-matrix's: euclid.angle's float32 tests near parallel, since the bound is
+    relative)."""
     fid, law, dtype = BUGS[bug]
     good, gdoc = _check(tmp_path, "--known", KNOWN, "--id", fid, name="good.json")
-    assert _group(gdoc, law, dtype)["status"] == "pass", _group(gdoc, law, dtype)["message"]
+    passed_before = set(range(1, 10 ** 6)) - set(_group(gdoc, law, dtype).get("failing") or [])
     p, doc = _check(tmp_path, "--known", KNOWN, "--id", fid, "--ops", PLANTED, env={"CGCONFORM_PLANTED": bug},
                     name="bad.json")
     assert p.returncode == 1, p.stdout + p.stderr
     g = _group(doc, law, dtype)
-    assert g["status"] == "fail" and g["failing"], g
+    assert g["status"] == "fail" and set(g["failing"]) & passed_before, g
 
 
 def test_stale_deviation_is_reported(tmp_path):
