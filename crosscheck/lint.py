@@ -256,6 +256,8 @@ KNOWN = {
     "rotvec.to_matrix": "the argument share |t sin t| u on K^2's entries is not capped at the 2 |K^2_ij| that "
                         "1 - cos t can move by: for |r| = 1e121 a tolerance of 1e93 on an entry within 1e-12 of 1",
     "axis_angle.to_matrix": "as rotvec.to_matrix, the argument share uncapped",
+    "axis_angle.from_matrix": "subnormal entries (a rotation by 5e-324): the axis is lost to underflow (the "
+                              "bound's eta / |v|), which relative perturbations of the inputs do not reach",
     "bezier.cubic": "control points of 1e64 beside 1e44: the tolerance of the small point's terms is the "
                     "large ones' (normwise in the points)",
 }

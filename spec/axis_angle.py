@@ -190,6 +190,15 @@ def _fm_theta_axis_scale(R):
     return [min(2 * sq + t, fine_t)] + [min(x, y) for x, y in zip(axis, fine_a)]
 
 
+def _fm_theta_axis_eta(R):
+    """Underflow: v = N / (2 sqrt m) with subnormal numerators loses up to a few eta, which the axis
+    v / |v| divides by |v| (a rotation by 5e-324 has no axis to speak of): eta's factor 8 / |v| on
+    the axis, 4 on theta."""
+    q = Q._from_matrix(R)
+    v = MP.sqrt(sum(to_mp(x) ** 2 for x in q[1:]))
+    return [MP.mpf(4)] + [8 / v if v != 0 else MP.mpf(1)] * 3
+
+
 def _fm_rv_scale(R):
     q, t, a, w, v, bw, bv, b = _fm_parts(R)
     sq = _qscale(q)
@@ -299,6 +308,7 @@ register(Formula(
             "theta and 2s / sin(theta/2) + |a_i|. Never acos((tr R - 1)/2): its error is sqrt(u) near 0 "
             "and pi",
         scale=_fm_theta_axis_scale,
+        eta_scale=_fm_theta_axis_eta,
     ),
     conventions=(AA_CONVENTION, C.COLUMN_VECTORS),
     dtype_domain=Q._from_matrix_domain,
