@@ -18,7 +18,7 @@ from fractions import Fraction
 
 from . import conventions as C
 from . import quaternions as Q
-from .exact import MP, PREC_BITS, to_fraction, to_mp, unit_roundoff, vcross, vdot
+from .exact import MP, PREC_BITS, to_fraction, to_mp, unit_roundoff, vcross, vcross_products, vdot
 from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register, require_finite
 from .planes import is_unit, unit_rule
 
@@ -506,7 +506,7 @@ def cross_terms(a, b):
     """T_k = |a_i b_j| + |a_j b_i|, the products component k of a x b rounds (mpf): its componentwise
     error is u T_k. None where a nonzero product is below 2^-100, where an underflow's absolute error
     (in float32 below 2^-126) would not be relative to it."""
-    prods = [[abs(to_mp(a[(k + 1) % 3] * b[(k + 2) % 3])), abs(to_mp(a[(k + 2) % 3] * b[(k + 1) % 3]))] for k in range(3)]
+    prods = [[to_mp(x) for x in pair] for pair in vcross_products(a, b)]
     if any(0 < p < MP.mpf(2) ** -100 for pair in prods for p in pair):
         return None
     return [p + q for p, q in prods]

@@ -189,6 +189,12 @@ def vcross(p, q):
     ]
 
 
+def vcross_products(p, q):
+    """Per component k of p x q, the magnitudes of the two products it subtracts,
+    [|p_i q_j|, |p_j q_i|] ((k, i, j) cyclic): its rounding error is u times their sum."""
+    return [[abs(p[(k + 1) % 3] * q[(k + 2) % 3]), abs(p[(k + 2) % 3] * q[(k + 1) % 3])] for k in range(3)]
+
+
 def vabs(a):
     return [abs(x) for x in a]
 

@@ -13,7 +13,7 @@ import itertools
 from fractions import Fraction
 
 from . import conventions as C
-from .exact import MP, fmt, to_fraction, to_mp, unit_roundoff, vabs, vcross, vdot, vnorm, vsub
+from .exact import MP, fmt, to_fraction, to_mp, unit_roundoff, vabs, vcross, vcross_products, vdot, vnorm, vsub
 from .formula import Arg, Erratum, Formula, Output, Tolerance, register
 
 SEC_PLANE_PARAM = "Parametric equation of a plane: 1) two vectors P, Q inside the plane and a point A"
@@ -480,7 +480,7 @@ def _line_distance_scale(Q, B, w):
     # of v and of w x v's products is componentwise: T_k = |w_i v_j| + |w_j v_i|, exact where w is on
     # an axis. Scale |T|_2 + dist
     v = vsub(Q, B)
-    T = [abs(w[(k + 1) % 3] * v[(k + 2) % 3]) + abs(w[(k + 2) % 3] * v[(k + 1) % 3]) for k in range(3)]
+    T = [x + y for x, y in vcross_products(w, v)]
     return to_fraction(vnorm(T) + to_mp(_line_distance(Q, B, w)))
 
 
