@@ -133,3 +133,168 @@ def markdown(rows) -> str:
         out.append(f"| {r['label']} | {r['n']:.0e} | {r['seconds']['scipy']:.3f} | "
                    + " | ".join(f"{r['ratios'][c]:.2f}" if c in r["ratios"] else "-" for c in cols) + " |")
     return "\n".join(out)
+
+
+# --- accuracy per regime: impl against scipy on the inputs where scipy was found ahead ------------
+#
+# Each regime draws a fixed, seeded set of float64 inputs with IEEE operations only (uniform draws,
+# products, sqrt, ldexp; no sin, pow or BLAS), so the inputs are the same bits on every CPU. Every
+# answer (impl on each backend, scipy) is judged against the spec's exact oracle, never against
+# another answer, in units of the spec's bound divided by its c: |got_i - exact_i| / (u scale_i +
+# eta eta_scale_i), the worst component, where u scale_i is the unit roundoff times the magnitude the
+# spec's error analysis makes rounding errors proportional to (for euclid.norm, u |P|: relative error
+# in units of u; one ulp is 2u |P| at the bottom of a binade and u |P| at the top).
+
+@dataclass(frozen=True)
+class Regime:
+    name: str
+    id: str
+    inputs: Callable  # rng, n -> dict of float64 arrays, the spec's inputs, batched
+    scipy: Callable  # that dict -> scipy's answers (numpy array, batched)
+    what: str
+
+
+def _directions(rng, n):
+    """n unit vectors, uniform on the sphere: points of the cube kept inside the unit ball (and off
+    its centre), divided by their norm (written out: np.linalg.norm may take a SIMD path)."""
+    out = np.empty((0, 3))
+    while len(out) < n:
+        x = rng.uniform(-1, 1, (2 * n, 3))
+        nn = x[:, 0] * x[:, 0] + x[:, 1] * x[:, 1] + x[:, 2] * x[:, 2]
+        out = np.concatenate([out, x[(nn <= 1) & (nn > 1e-4)]])
+    out = out[:n]
+    return out / np.sqrt(out[:, 0] * out[:, 0] + out[:, 1] * out[:, 1] + out[:, 2] * out[:, 2])[:, None]
+
+
+def _near_pi(rng, n):
+    return {"r": _directions(rng, n) * (np.pi + rng.uniform(-1e-3, 1e-3, n))[:, None]}
+
+
+def _tiny_components(rng, n):
+    """Components m 2^k, m uniform in [1, 2), k from -681 to -650 (about 1e-205 to 3e-196) drawn per
+    component (vectors with components 2^30 apart among them), random signs."""
+    k = rng.integers(-681, -650, (n, 3))
+    return {"P": np.ldexp(rng.uniform(1, 2, (n, 3)), k) * rng.choice([-1.0, 1.0], (n, 3))}
+
+
+def _tiny_rotations(rng, n):
+    """R of r = t a, t = m 2^k (m in [1, 2), k from -997 to -14: 7.5e-301 to 1.2e-4, uniform in the
+    exponent), a uniform on the sphere: R = I + A [r]_x + B [r]_x^2 with the series A = 1 - t^2/6 +
+    t^4/120, B = 1/2 - t^2/24 + t^4/720 (exact to far below u there), written out here so that the
+    inputs are IEEE arithmetic only (the same bits everywhere) and do not depend on the impl judged."""
+    r = _directions(rng, n) * np.ldexp(rng.uniform(1, 2, n), rng.integers(-997, -13, n))[:, None]
+    x, y, z = r[:, 0], r[:, 1], r[:, 2]
+    t2 = (x * x + y * y) + z * z
+    A = 1 - t2 / 6 + t2 * t2 / 120
+    B = 0.5 - t2 / 24 + t2 * t2 / 720
+    R = np.empty((n, 3, 3))
+    R[:, 0] = np.stack([1 - B * (y * y + z * z), B * (x * y) - A * z, B * (x * z) + A * y], axis=-1)
+    R[:, 1] = np.stack([B * (x * y) + A * z, 1 - B * (x * x + z * z), B * (y * z) - A * x], axis=-1)
+    R[:, 2] = np.stack([B * (x * z) - A * y, B * (y * z) + A * x, 1 - B * (x * x + y * y)], axis=-1)
+    return {"R": R}
+
+
+def _scipy_norm(P):
+    import scipy.linalg
+
+    # one vector per call: scipy.linalg.norm calls BLAS nrm2 on 1-D input (and numpy's
+    # sqrt(sum of squares), which underflows to 0 here, on batches)
+    return np.array([scipy.linalg.norm(p) for p in P])
+
+
+def _regimes():
+    from scipy.spatial.transform import Rotation as Rot
+
+    return [
+        Regime("angle within 1e-3 of pi", "rotvec.to_matrix", _near_pi,
+               lambda kw: Rot.from_rotvec(kw["r"]).as_matrix(),
+               "r = t a, a uniform on the sphere, t uniform in pi +- 1e-3; scipy: Rotation.from_rotvec(r).as_matrix()"),
+        Regime("components ~1e-200", "euclid.norm", _tiny_components, lambda kw: _scipy_norm(kw["P"]),
+               "P_i = +-m 2^k, m in [1, 2), k in [-681, -651] per component; scipy: scipy.linalg.norm(P) (BLAS nrm2)"),
+        Regime("angle 1e-300..1e-4", "rotvec.from_matrix", _tiny_rotations,
+               lambda kw: Rot.from_matrix(kw["R"]).as_rotvec(),
+               "R = R(t a), t = m 2^k, m in [1, 2), k in [-997, -14]; scipy: Rotation.from_matrix(R).as_rotvec()"),
+    ]
+
+
+def _judge(formula, case):
+    """(exact answer, per-component u scale + eta) of one case, both flat mpf lists."""
+    from cgconform.properties.accuracy import component_bounds, exact_inputs, flat, oracle_of
+
+    ex = exact_inputs(formula, case)
+    want = flat(oracle_of(formula, np.float64, ex))
+    units = [b / formula.tolerance.c for b in component_bounds(formula, ex, np.float64)]
+    return want, units
+
+
+def _error(got, want, units) -> float:
+    import math
+
+    from cgconform.spec import exact as X
+
+    worst = 0.0
+    for h, w, b in zip(np.asarray(got, dtype=np.float64).reshape(-1).tolist(), want, units):
+        if not math.isfinite(h):
+            return math.inf
+        worst = max(worst, float(abs(X.to_mp(X.to_fraction(h)) - X.to_mp(w)) / b))
+    return worst
+
+
+def _impl_answers(fn, kw, backend):
+    if backend == "numpy":
+        return np.asarray(fn(**kw))
+    if backend == "jax":
+        import jax
+
+        jax.config.update("jax_enable_x64", True)
+        return np.asarray(fn(**{k: jax.numpy.asarray(v) for k, v in kw.items()}))
+    import torch
+
+    return fn(**{k: torch.asarray(v) for k, v in kw.items()}).numpy()
+
+
+def regimes(n: int = 2000, seed: int = 0, backends=("numpy", "jax", "torch"), progress=None,
+            sizes: dict | None = None) -> list[dict]:
+    """One row per regime: the worst and median error (units of u scale, see above) of impl on each
+    backend and of scipy, on the same ``n`` seeded inputs (``sizes``: ID -> n, for some regimes)."""
+    from cgconform.impl import IMPLS
+    from cgconform.spec import get
+
+    rows = []
+    for k, reg in enumerate(_regimes()):
+        n = (sizes or {}).get(reg.id, n)
+        rng = np.random.default_rng([seed, k])
+        kw = reg.inputs(rng, n)
+        formula = get(reg.id)
+        answers = {"scipy": np.asarray(reg.scipy(kw))}
+        for b in backends:
+            try:
+                answers[f"impl-{b}"] = _impl_answers(IMPLS[reg.id], kw, b)
+            except ImportError:
+                continue
+        errors = {name: [] for name in answers}
+        for i in range(n):
+            want, units = _judge(formula, {name: v[i] for name, v in kw.items()})
+            for name, a in answers.items():
+                errors[name].append(_error(a[i], want, units))
+        row = {"regime": reg.name, "id": reg.id, "n": n, "seed": seed, "inputs": reg.what,
+               "worst": {k_: max(v) for k_, v in errors.items()},
+               "median": {k_: float(np.median(v)) for k_, v in errors.items()}}
+        rows.append(row)
+        if progress:
+            progress(row)
+    return rows
+
+
+def regimes_markdown(rows) -> str:
+    others = [k for k in ("impl-jax", "impl-torch") if any(k in r["worst"] for r in rows)]
+    out = ["| regime | ID | n | impl numpy worst | impl numpy median | scipy worst | scipy median |"
+           + "".join(f" {k} worst |" for k in others),
+           "|---|---|---|---|---|---|---|" + "---|" * len(others)]
+    for r in rows:
+        w, m = r["worst"], r["median"]
+        out.append(f"| {r['regime']} | `{r['id']}` | {r['n']} | {w['impl-numpy']:.3g} | {m['impl-numpy']:.3g} | "
+                   f"{w['scipy']:.3g} | {m['scipy']:.3g} |" + "".join(f" {w[k]:.3g} |" if k in w else " - |" for k in others))
+    out.append("\nErrors against the spec's exact oracle, worst component, in units of u scale (the spec's "
+               "bound over its c; u = 2^-53).")
+    return "\n".join(out)

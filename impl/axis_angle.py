@@ -4,8 +4,11 @@ Rodrigues with 1 - cos t as 2 sin^2(t/2) (no cancellation near 0); rotation vect
 exactly by a power of two before their norm (any length, tiny and huge); series for sin(t/2)/t,
 sin t / t, (1 - cos t)/t^2 and atan2(n, w)/n below u^(1/4) (no 0/0 at the identity, and the
 right gradient there: the unselected branch sees only safe values, so no NaN leaks into it).
-From a matrix: quat.from_matrix's Newton-Schulz step and Shepperd branch, then the angle as
-2 atan2(|v|, |w|), never acos((tr R - 1)/2). Inputs are checked (unit axes and quaternions,
+Within pi/2 of a half-turn, the matrix of a rotation vector comes from the homogeneous quaternion
+(cot(t/2) |s|, s) of the exact scaled s, with t = |r| in double length (Rodrigues' diagonal cancels
+there). From a matrix: quat.from_matrix's Newton-Schulz step and Shepperd branch, then the angle as
+2 atan2(|v|, |w|), never acos((tr R - 1)/2); below about 1e-4 rad the rotation vector straight from
+the double-length skew part of the Newton-Schulz step (one rounding, not quat.from_matrix's few). Inputs are checked (unit axes and quaternions,
 rotation matrices, nonzero directions, k in [0, 1]), never normalised; +-inf is named first (it
 breaks the other rules too)."""
 from __future__ import annotations
@@ -18,6 +21,7 @@ from cgconform.spec.planes import unit_check_tolerance, unit_rule
 from cgconform.spec.transforms import FINITE_RULE
 
 from .core import asarrays, assemble, implements, lastdot, need_shape, to_binade, unit_roundoff
+from .euclid import _sqrt_dd, _sumsq_dd, _two_product, _two_square, _two_sum
 from .quaternions import _checked, _cross, _from_matrix_core, _inf, _run, _unit_bad
 
 __all__ = ["axis_angle_to_matrix", "axis_angle_from_matrix", "rotvec_to_matrix", "rotvec_from_matrix",
@@ -98,21 +102,80 @@ def _rv_parts(xp, r):
     return small, t2s, s / ns[..., None], ns * inv
 
 
+def _fast_two_sum(xp, a, b):
+    """(s, e), s = fl(a + b), s + e = a + b exactly, for |a| >= |b| (or a = 0)."""
+    s = a + b
+    return s, b - (s - a)
+
+
+def _squares_diff(xp, p, i, j, k):
+    """s_i^2 - s_j^2 - s_k^2 from the exact squares p (two products), rounded once."""
+    a, e1 = _two_sum(xp, p[i][0], -p[j][0])
+    a, e2 = _two_sum(xp, a, -p[k][0])
+    return a + ((e1 + e2) + ((p[i][1] - p[j][1]) - p[k][1]))
+
+
+def _rv_to_matrix_half_turns(xp, s, p, h, l, n, ch, sh, use):
+    """R of the quaternion (cot(t/2) |s|, s), for t/2 within pi/4 of pi/2 (|cos(t/2)| <= |sin(t/2)|),
+    in the homogeneous form R = I + 2 (w [s]_x + [s]_x^2) / (w^2 + s . s) with the diagonal as
+    (w^2 + s_i^2 - s_j^2 - s_k^2) / (w^2 + s . s). Near a half-turn Rodrigues' 1 - 2 sin^2(t/2)(1 - a_i^2)
+    cancels (R_ii ~ -1 from terms ~ 1 and 2, each carrying the rounding of a = s / |s| and of sin);
+    here s is exact, its squares and products are exact (two products), s . s is double length, and
+    the one inexact scalar, w = cot(t/2) |s|, is small (its error ~ u |w| |R_ij|): each entry is
+    within about 1.5u of itself. Only where ``use`` (elsewhere sin(t/2) may be 0)."""
+    k = ch / xp.where(use, sh, xp.ones_like(sh))
+    w = k * n
+    w2 = (k * k) * h
+    d = xp.where(use, h + (l + w2), xp.ones_like(h))  # h = 0 at r = 0 (the series' inputs)
+    x, y, z = s[..., 0], s[..., 1], s[..., 2]
+
+    def off(a, b, c, sign):  # 2 (s_a s_b + sign w s_c) / d
+        q, e = _two_product(xp, a, b)
+        return 2 * (q + (e + sign * (w * c))) / d
+
+    entries = [(w2 + _squares_diff(xp, p, 0, 1, 2)) / d, off(x, y, z, -1), off(x, z, y, 1),
+               off(x, y, z, 1), (w2 + _squares_diff(xp, p, 1, 0, 2)) / d, off(y, z, x, -1),
+               off(x, z, y, -1), off(y, z, x, 1), (w2 + _squares_diff(xp, p, 2, 0, 1)) / d]
+    entries = xp.broadcast_arrays(*entries)
+    return assemble(xp, entries, tuple(entries[0].shape), (3, 3))
+
+
 def _rv_to_matrix_core(xp, r):
-    small, t2, a, t = _rv_parts(xp, r)
+    t2 = lastdot(xp, r, r)
+    small = t2 < _threshold(xp, r.dtype)
+    t2 = xp.where(small, t2, xp.zeros_like(t2))
     A = 1 - t2 / 6 + t2 * t2 / 120  # sin t / t
     B = 0.5 - t2 / 24 + t2 * t2 / 720  # (1 - cos t) / t^2
-    h = xp.sin(t * 0.5)
-    # one Rodrigues on the selected inputs: the series' (r, A, B) or (a, sin t, 2 sin^2(t/2))
+    # r scaled exactly; |s| in double length (n + nl), so t = |r| is t + tl to about u^2 and the
+    # argument of sin and cos is right to far below an ulp of t (near a half-turn the off-diagonal
+    # entries move with t: an ulp of pi is 4u)
+    s, inv = to_binade(xp, r)
+    p = [_two_square(xp, s[..., i]) for i in range(3)]
+    h, l = _sumsq_dd(xp, s, p)
+    n0, c = _sqrt_dd(xp, h, l, ~small)
+    n, nl = _fast_two_sum(xp, n0, c)
+    t = n * inv
+    # the low part only where it is small against 1 (for t >= 64, t's own ulp is far beyond u,
+    # and the bound's share t |cos t| covers it)
+    tl = xp.where(t < 64, nl * inv, xp.zeros_like(t))
+    sh0, ch0 = xp.sin(t * 0.5), xp.cos(t * 0.5)
+    sh = sh0 + ch0 * (tl * 0.5)  # sin((t + tl) / 2), first order in tl (tl^2 ~ u^2)
+    ch = ch0 - sh0 * (tl * 0.5)
+    half = xp.abs(ch) <= xp.abs(sh)  # t within pi/2 of an odd multiple of pi
+    # elsewhere Rodrigues about a = s / |s| with sin t and 2 sin^2(t/2); on the series' inputs (r, A, B)
+    a = s / n[..., None]
     axis = xp.where(small[..., None], r, a)
-    Sv = xp.where(small, A, xp.sin(t))
-    Vv = xp.where(small, B, 2 * (h * h))
-    return _rodrigues(xp, axis, Sv, Vv), _inf(xp, r, 1)
+    Sv = xp.where(small, A, xp.sin(t) + xp.cos(t) * tl)
+    Vv = xp.where(small, B, 2 * (sh * sh))
+    R = _rodrigues(xp, axis, Sv, Vv)
+    Rh = _rv_to_matrix_half_turns(xp, s, p, h, l, n, ch, sh, half & ~small)
+    return xp.where((half & ~small)[..., None, None], Rh, R), _inf(xp, r, 1)
 
 
 @implements("rotvec.to_matrix")
 def rotvec_to_matrix(r):
-    """R(r) = I + sin t K + (1 - cos t) K^2 about a = r/|r| (t = |r|, any length); series near 0."""
+    """R(r) = I + sin t K + (1 - cos t) K^2 about a = r/|r| (t = |r|, any length); series near 0;
+    within pi/2 of a half-turn the homogeneous quaternion form on the exact scaled r."""
     xp, (r,) = asarrays(r=r)
     need_shape("r", r, (3,))
     R, ir = _run(xp, _rv_to_matrix_core, r)
@@ -216,9 +279,50 @@ def axis_angle_from_matrix(R):
     return _checked(xp, out, [(iR, "R", FINITE_RULE), (bad, "R", SQ.ROTATION_RULE)])
 
 
+def _rv_near_identity(xp, R):
+    """(r, use): r of R where the angle is below about 2 u^(1/4) (``use``), nearly correctly rounded.
+
+    There q = N / (2 sqrt m) is Shepperd's w-branch, N = [m, R21 - R12, R02 - R20, R10 - R01] of the
+    Newton-Schulz step P = R - C, C = R (R^T R - I) / 2, and r = N_v (2/m)(1 - x/3 + x^2/5), x =
+    |N_v|^2 / m^2 (homogeneous in N: no sqrt m). quat.from_matrix's route rounds P entry by entry (the
+    symmetric parts of C, far larger than an ulp of the skew part it leaves), then q, 2/w and the
+    series: 2 to 3 ulps, where R21 - R12 alone is within one. Here R^T R - I comes from exact
+    products (in plain floats it is rounding noise of the size of an ulp of R21), the skew numerators
+    (R21 - R12) - (C21 - C12) are double length (the symmetric parts cancel before any rounding), and
+    r_i = N_i / 2 + N_i d with d = 2/m (1 - x/3 + x^2/5) - 1/2 = (4 - m) / (2m) - (2/m)(x/3 - x^2/5)
+    small: one rounding at the end."""
+    R = xp.where(xp.isinf(R), xp.zeros_like(R), R)  # inf is rejected: keep inf - inf out of the splits (NaN stays)
+    D = [[None] * 3 for _ in range(3)]
+    for i in range(3):
+        for j in range(i, 3):
+            hi, lo = _two_product(xp, R[..., 0, i], R[..., 0, j])
+            for k in (1, 2):
+                q, e = _two_product(xp, R[..., k, i], R[..., k, j])
+                hi, f = _two_sum(xp, hi, q)
+                lo = lo + (f + e)
+            D[i][j] = D[j][i] = ((hi - 1) if i == j else hi) + lo  # hi - 1 exact (Sterbenz) near I
+    C = [[0.5 * ((R[..., i, 0] * D[0][j] + R[..., i, 1] * D[1][j]) + R[..., i, 2] * D[2][j]) for j in range(3)]
+         for i in range(3)]
+
+    def skew(i, j):  # (R_ij - R_ji) - (C_ij - C_ji) as hi + lo
+        hi, lo = _two_sum(xp, R[..., i, j], -R[..., j, i])
+        return _fast_two_sum(xp, hi, lo - (C[i][j] - C[j][i]))
+
+    N = [skew(2, 1), skew(0, 2), skew(1, 0)]
+    e4 = ((1 - R[..., 0, 0]) + C[0][0]) + ((1 - R[..., 1, 1]) + C[1][1]) + ((1 - R[..., 2, 2]) + C[2][2])  # 4 - m
+    m = 4 - e4
+    vv = (N[0][0] * N[0][0] + N[1][0] * N[1][0]) + N[2][0] * N[2][0]
+    use = (m > 2) & (vv < _threshold(xp, R.dtype) * (m * m))
+    ms = xp.where(use, m, xp.ones_like(m))
+    x = xp.where(use, vv / (ms * ms), xp.zeros_like(vv))
+    d = e4 / (2 * ms) - (2 / ms) * (x / 3 - x * x / 5)
+    return xp.stack([hi * 0.5 + (lo * 0.5 + hi * d) for hi, lo in N], axis=-1), use
+
+
 def _rv_from_matrix_core(xp, R):
     q, bad, iR = _from_matrix_core(xp, R)
-    return _rv_from_quat(xp, q), bad, iR
+    near, use = _rv_near_identity(xp, R)
+    return xp.where(use[..., None], near, _rv_from_quat(xp, q)), bad, iR
 
 
 @implements("rotvec.from_matrix")
@@ -231,23 +335,6 @@ def rotvec_from_matrix(R):
 
 
 # --- interpolation --------------------------------------------------------------------------------
-
-def _split(xp, x):
-    """Veltkamp's split x = hi + lo, hi with the upper half of the mantissa (exact products of halves)."""
-    f = 2.0 ** 27 + 1 if x.dtype == xp.float64 else 2.0 ** 12 + 1
-    c = f * x
-    hi = c - (c - x)
-    return hi, x - hi
-
-
-def _two_product(xp, x, y):
-    """(p, e) with p = fl(x y) and p + e = x y exactly (Dekker; no FMA needed; an FMA contraction
-    under jit gives the same e, the products of halves being exact)."""
-    p = x * y
-    xh, xl = _split(xp, x)
-    yh, yl = _split(xp, y)
-    return p, ((xh * yh - p) + xh * yl + xl * yh) + xl * yl
-
 
 def _cross_accurate(xp, a, b):
     """a x b with each component a_j b_k - a_k b_j from exact products: within 2u |c_i| plus u^2 of the

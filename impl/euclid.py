@@ -2,7 +2,9 @@
 angle between vectors, perpendicularity, projections.
 
 Norms and angles scale each vector by its largest component first, so that tiny and huge
-vectors neither underflow nor overflow where the answer is representable."""
+vectors neither underflow nor overflow where the answer is representable. euclid.norm then sums
+the squares in double length (exact products, compensated sums) and corrects the square root by a
+Newton step: correctly rounded but for ties within about u^2, as BLAS nrm2's 80-bit sum is."""
 from __future__ import annotations
 
 from cgconform.spec.errors import DomainError
@@ -56,12 +58,80 @@ def _norm(xp, P):
     return _sqrt_sumsq(xp, s) * inv
 
 
+# --- error-free transformations (Dekker, Knuth): IEEE +, -, * only, no FMA needed ----------------
+
+def _split(xp, x):
+    """Veltkamp's split x = hi + lo, hi with the upper half of the mantissa (exact products of halves)."""
+    f = 2.0 ** 27 + 1 if x.dtype == xp.float64 else 2.0 ** 12 + 1
+    c = f * x
+    hi = c - (c - x)
+    return hi, x - hi
+
+
+def _two_product(xp, x, y):
+    """(p, e) with p = fl(x y) and p + e = x y exactly (Dekker; no FMA needed; an FMA contraction
+    under jit gives the same e, the products of halves being exact)."""
+    p = x * y
+    xh, xl = _split(xp, x)
+    yh, yl = _split(xp, y)
+    return p, ((xh * yh - p) + xh * yl + xl * yh) + xl * yl
+
+
+def _two_square(xp, x):
+    """_two_product(x, x) with one split: (p, e), p = fl(x^2), p + e = x^2 exactly."""
+    p = x * x
+    xh, xl = _split(xp, x)
+    return p, ((xh * xh - p) + 2 * (xh * xl)) + xl * xl
+
+
+def _two_sum(xp, a, b):
+    """(s, e) with s = fl(a + b) and s + e = a + b exactly (Knuth: any order of magnitudes)."""
+    s = a + b
+    bb = s - a
+    return s, (a - (s - bb)) + (b - bb)
+
+
+def _sumsq_dd(xp, s, p=None):
+    """s . s over the last axis (3 components) as hi + lo, to about u^2 relative: the squares exact
+    (two products; ``p``, if given, are they), their sum compensated."""
+    p = [_two_square(xp, s[..., i]) for i in range(3)] if p is None else p
+    h, l1 = _two_sum(xp, p[0][0], p[1][0])
+    h, l2 = _two_sum(xp, h, p[2][0])
+    return h, (l1 + l2) + ((p[0][1] + p[1][1]) + p[2][1])
+
+
+def _sqrt_dd(xp, h, l, use):
+    """(n, c): n = fl(sqrt(h)) and the Newton correction c = (h + l - n^2) / (2n) (h - n^2 from an
+    exact square: h - fl(n^2) is exact), so n + c is sqrt(h + l) to about u^2. sqrt(1) where not
+    ``use`` (h may be 0 there)."""
+    n = xp.sqrt(xp.where(use, h, xp.ones_like(h)))
+    nn, ne = _two_square(xp, n)
+    return n, (((h - nn) - ne) + l) / (2 * n)
+
+
+def _norm_accurate(xp, P):
+    """|P| rounded once, to within about u^2 of correctly rounded: P scaled exactly (to_binade), s . s
+    in double length, then one Newton step on sqrt. fl(sqrt(fl(s . s))) adds the sum's rounding
+    (halved) to sqrt's half ulp, over an ulp at worst; OpenBLAS's x86-64 nrm2 (scipy.linalg.norm of
+    a 1-D array) accumulates in 80-bit x87 registers and rounds once, so being no worse than scipy
+    takes this."""
+    s, inv = _scaled(xp, P)
+    plain = lastdot(xp, s, s)
+    fin = xp.isfinite(plain)
+    # rows with an inf or NaN: the plain sum's inf or NaN (the split of inf would be inf - inf)
+    h, l = _sumsq_dd(xp, xp.where(fin[..., None], s, xp.zeros_like(s)))
+    pos = h > 0
+    n, c = _sqrt_dd(xp, h, l, pos)
+    return xp.where(fin, xp.where(pos, n + c, h * 0), plain) * inv
+
+
 @implements("euclid.norm")
 def norm(P):
-    """|P| = sqrt(P . P), without overflow or underflow in the squares."""
+    """|P| = sqrt(P . P), without overflow or underflow in the squares, to within about u^2 of
+    the correctly rounded |P| (s . s in double length and a Newton step on the square root)."""
     xp, (P,) = asarrays(P=P)
     need_shape("P", P, (3,))
-    return _norm(xp, P)
+    return _norm_accurate(xp, P)
 
 
 @implements("euclid.distance")
