@@ -26,6 +26,7 @@ flagged IllConditioned: there no answer can be told wrong by its distance, only 
 from __future__ import annotations
 
 import math
+import sys
 from fractions import Fraction
 
 import numpy as np
@@ -102,7 +103,7 @@ def standard_wrong_answers(formula, expected) -> list[tuple[str, object]]:
     elif kind in QUATERNION_KINDS and shape == (4,):
         out.append(("conjugate (the inverse rotation)", [E[0], -E[1], -E[2], -E[3]]))
         out.append(("identity", [1.0, 0.0, 0.0, 0.0]))
-        out.append(("the other sign", [-x for x in E]))
+        out.append(("other sign", [-x for x in E]))
     elif kind == "rotation_vector":
         out.append(("-r (the inverse rotation)", [-x for x in E]))
     elif kind == "axis_angle":
@@ -253,9 +254,6 @@ KNOWN = {
     "euler.to_quat": "angles where u |t| nears 1 (7.7e6 in float32): the first-order reach of the angle's "
                      "rounding falls short of the argument share the bound allows",
     "euler.to_matrix": "as euler.to_quat (6.9e16 in float64)",
-    "rotvec.to_matrix": "the argument share |t sin t| u on K^2's entries is not capped at the 2 |K^2_ij| that "
-                        "1 - cos t can move by: for |r| = 1e121 a tolerance of 1e93 on an entry within 1e-12 of 1",
-    "axis_angle.to_matrix": "as rotvec.to_matrix, the argument share uncapped",
     "axis_angle.from_matrix": "subnormal entries (a rotation by 5e-324): the axis is lost to underflow (the "
                               "bound's eta / |v|), which relative perturbations of the inputs do not reach",
     "bezier.cubic": "control points of 1e64 beside 1e44: the tolerance of the small point's terms is the "
@@ -282,3 +280,51 @@ class LintError(ValueError):
         head = f"{len(problems)} vectors test(s) accept a wrong answer (the tolerance lint, crosscheck/lint.py):"
         super().__init__("\n  ".join([head] + problems[:40] + ([f"... and {len(problems) - 40} more"]
                                                                  if len(problems) > 40 else [])))
+
+
+# --- tightness: how much room a tolerance leaves a good implementation --------------------------
+
+def tightness(record: dict) -> list[dict]:
+    """Per spec ID, from a target's record (`cgconform record`): over its tests judged against a
+    tolerance, the ratio tolerance / error at each test's tightest component (the inverse of the
+    judge's ratio), its median and largest, and how many answers were exact (error 0: no ratio).
+    A large median says the bound is loose for that target; the lint says whether it is vacuous."""
+    from .vectors import unnum
+
+    per: dict[str, list] = {}
+    for key, c in record["cases"].items():
+        fid = key.rsplit("#", 1)[0]
+        row = per.setdefault(fid, [0, 0, []])  # judged, exact, tolerance / error
+        r = c.get("ratio")
+        if c["status"] not in ("pass", "fail") or r is None:
+            continue
+        r = float(unnum(r))
+        row[0] += 1
+        if r == 0:
+            row[1] += 1
+        else:
+            row[2].append(1 / r if r > 1 / sys.float_info.max else math.inf)  # r subnormal: beyond floats
+    out = []
+    for fid, (n, exact, room) in sorted(per.items()):
+        if not n:
+            continue
+        room.sort()
+        out.append({"id": fid, "judged": n, "exact": exact,
+                    "median": float(np.median(room)) if room else None, "largest": room[-1] if room else None,
+                    "smallest": room[0] if room else None})
+    return out
+
+
+def tightness_table(rows: list[dict]) -> str:
+    """The rows as a Markdown table (as the README gives it)."""
+    def f(x):
+        if x is None:
+            return "-"
+        return f"{x:.3g}" if x < 1e6 else (f"{x:.1e}" if x < math.inf else "> 1.8e308")
+
+    lines = ["| ID | tests judged | exact | tolerance / error: median | largest | smallest |",
+             "|---|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        lines.append(f"| {r['id']} | {r['judged']} | {r['exact']} | {f(r['median'])} | {f(r['largest'])} | "
+                     f"{f(r['smallest'])} |")
+    return "\n".join(lines)

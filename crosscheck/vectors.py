@@ -982,6 +982,9 @@ def judge(formula, test, got, dtype_name, flush: bool = False) -> float | None:
     got = np.asarray(got)
     if got.dtype != np.dtype(dtype_name):
         raise Violation(f"dtype not preserved: {dtype_name} in, {got.dtype} out", math.inf)
+    want_shape = np.shape(test["expected"][0] if eq == "any-of" else test["expected"])
+    if got.shape != want_shape:  # the right values in another shape (an extra batch axis) are not the answer
+        raise Violation(f"answered an array of shape {got.shape}, not {want_shape}", math.inf, severity="wrong answer")
     have = _flat(got.tolist())
     if not all(math.isfinite(h) for h in have):
         raise Violation(f"non-finite output {have}", math.inf, severity="NaN or inf")

@@ -90,7 +90,12 @@ def component_bounds(formula: Formula, ex: dict, dtype, flush: bool = False, set
     n = max(len(scales), len(etas), len(flat(oracle_of(formula, dtype, ex))))
     scales = scales * n if len(scales) == 1 else scales
     etas = etas * n if len(etas) == 1 else etas
-    return [bound_of(formula, dtype, s, flush, e) for s, e in zip(scales, etas)]
+    bounds = [bound_of(formula, dtype, s, flush, e) for s, e in zip(scales, etas)]
+    if tol.cap is None:
+        return bounds
+    caps = flat(cached("cap", formula, "", ex, lambda: tol.cap(**ex)))
+    return [min(b, X.to_mp(a) + bound_of(formula, dtype, s, flush, e))
+            for b, (a, s), e in zip(bounds, zip(caps[0::2], caps[1::2]), etas)]
 
 
 def flushes(target) -> bool:
@@ -259,10 +264,19 @@ def _same(a: list, b: list) -> bool:
 
 
 def call_in_domain(target, formula: Formula, case: dict):
+    """The target's answer on an input inside the domain. Raising there is a Violation, and so is an
+    answer of another shape than the inputs' batch shape and the spec's output shape (an extra
+    batch axis has the right values in the wrong place, and a law composing answers would fail on
+    its own arithmetic)."""
     try:
-        return target.call(formula.id, **case)
+        got = target.call(formula.id, **case)
     except DomainError as e:
         raise Violation(f"raised on an input inside the domain: {e}", math.inf, severity="raised") from None
+    want = _answer_shape(formula, case)
+    if want is not None and not isinstance(got, str) and np.shape(got) != want:
+        raise Violation(f"{formula.id} answered an array of shape {np.shape(got)}, not {want}", math.inf,
+                        severity="wrong answer")
+    return got
 
 
 def accuracy_law(formula_id: str, strategy, fixed=None, doc=""):
@@ -475,6 +489,28 @@ def finite_or_out_of_domain(*arrays):
 def call(target, fid, **kw) -> np.ndarray:
     """The target's answer for ``fid`` on an input inside the domain (raising there is a Violation)."""
     return np.asarray(call_in_domain(target, get(fid), kw))
+
+
+def _answer_shape(formula: Formula, kw: dict):
+    """The batch shape of the array inputs (broadcast) and the output's shape; None where unknown."""
+    batch = []
+    for a in formula.inputs:
+        x = kw.get(a.name)
+        if a.kind in ("choice", "op", "kind") or not isinstance(x, np.ndarray) or a.shape is None:
+            continue
+        core = tuple(a.shape)
+        if not all(isinstance(d, int) for d in core):  # ("n", 3): any number of points
+            return None
+        if x.ndim < len(core) or tuple(x.shape[x.ndim - len(core):]) != core:
+            return None
+        batch.append(x.shape[:x.ndim - len(core)])
+    shape = getattr(formula.output, "shape", None)
+    if not batch or shape is None or formula.exact_output or not all(isinstance(d, int) for d in shape):
+        return None
+    try:
+        return tuple(np.broadcast_shapes(*batch)) + tuple(shape)
+    except ValueError:
+        return None
 
 
 def need(fid, dtype, **ex) -> None:

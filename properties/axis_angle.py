@@ -13,6 +13,7 @@ for exactly unit inputs. No hand-set tolerances."""
 from __future__ import annotations
 
 import math
+from fractions import Fraction
 
 import numpy as np
 from hypothesis import strategies as st
@@ -325,9 +326,20 @@ def _fm_cases(dtype):
     return st.fixed_dictionaries({"R": aa_rotations(dtype)})
 
 
+# Rotations a little short of a half-turn (|w| = 1 / |q| about 0.02 to 0.04) whose largest vector
+# component is negative: a Shepperd branch that makes that component positive returns w < 0 there,
+# so a log map that reads theta = 2 atan2(|v|, w) without the sign fix gives theta > pi. Half the
+# generated near-pi cases are like this, but the derandomised draws need not reach one.
+_NEAR_HALF_TURNS = ((1, -40, -10, -25), (1, 3, -50, 20), (1, 5, 7, -60), (-1, 30, 2, -20))
+
+
 def _special(dtype):
     Ms = [np.eye(3), np.diag([1.0, -1, -1]), np.diag([-1.0, 1, -1]), np.diag([-1.0, -1, 1]),
           [[0, 1.0, 0], [1.0, 0, 0], [0, 0, -1.0]], [[0, 0, 1.0], [0, -1.0, 0], [1.0, 0, 0]]]
+    for q in _NEAR_HALF_TURNS:  # the exact rational rotation I + (R(q) - I) / |q|^2, rounded once
+        n = Fraction(sum(c * c for c in q))
+        Ms.append([[float((i == j) + (e - (i == j)) / n) for j, e in enumerate(row)]
+                   for i, row in enumerate(SQ._to_matrix([Fraction(c) for c in q]))])
     return [{"R": cast(dtype, M)} for M in Ms]
 
 

@@ -37,6 +37,12 @@ PROFILES = {
     "default": 40,
     "thorough": 1000,
 }
+# The profiles whose generation climbs (Hypothesis's targeted phase, fed each case's ratio by _climb).
+# Not quick or default: at 15 or 40 examples Hypothesis runs one unbounded optimisation pass from
+# the half-way point; over 313 laws on impl-numpy it took 2.2 times as long and raised the worst
+# ratio of 21 laws and lowered it for 31 (fewer fresh draws). From 1000 examples it interleaves
+# bounded passes with generation, the regime it is built for.
+CLIMBING = ("thorough",)
 MIN_VALID = 3  # fewer in-domain cases than this means the strategy, not the target, is wrong
 
 
@@ -134,7 +140,8 @@ def _settings(profile: str, seed: int | None, shrink: bool = True, cost: int = 1
         deadline=None,
         print_blob=False,
         verbosity=Verbosity.quiet,
-        phases=(Phase.explicit, Phase.reuse, Phase.generate) + ((Phase.shrink,) if shrink else ()),
+        phases=(Phase.explicit, Phase.reuse, Phase.generate) + ((Phase.target,) if profile in CLIMBING else ())
+        + ((Phase.shrink,) if shrink else ()),
         suppress_health_check=list(HealthCheck),
     )
 
@@ -167,10 +174,9 @@ def _run_all(law: Law, dtype: str, profile: str, seed: int | None, judge, shrink
 def _climb(ratio, failed: bool) -> None:
     """Each case's ratio, observed for Hypothesis's targeted phase, which mutates the cases with the
     largest (finite, so inf and a failure without a ratio, a raise or a yes/no law's, count as the
-    largest; a passing yes/no case has no ratio and says nothing). The phase itself (Phase.target
-    in _settings) is not switched on yet: it changes the derandomised draws, and with it on, one
-    planted bug (aa_from_matrix_no_sign_fix) that only a lucky draw caught is missed. Its law's
-    fixed cases must reach that region first (issue 14)."""
+    largest; a passing yes/no case has no ratio and says nothing). In the profiles of CLIMBING,
+    Hypothesis's targeted phase mutates the cases with the largest ratios, so generation climbs
+    toward the worst case; it changes which cases are drawn, not their determinism."""
     if ratio is None and not failed:
         return
     r = math.inf if ratio is None else float(ratio)
@@ -196,6 +202,10 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
         return res
     if law.needs and not target.can(law.needs, law.primary):
         res.status, res.message = "skip", f"{target.name} has no {law.needs} for {law.primary} (no autodiff)"
+        return res
+    why_not = law.applies(target) if law.applies is not None else None
+    if why_not:
+        res.status, res.message = "skip", why_not
         return res
     if dtype not in getattr(target, "dtypes", (dtype,)):
         res.status, res.message = "skip", f"{target.name} computes in {', '.join(target.dtypes)} only"

@@ -19,7 +19,7 @@ from fractions import Fraction
 from . import conventions as C
 from . import quaternions as Q
 from .exact import MP, PREC_BITS, to_fraction, to_mp, unit_roundoff, vcross, vcross_products, vdot
-from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register, require_finite
+from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, range_cap, register, require_finite
 from .planes import is_unit, unit_rule
 
 SEC_AA = "3D Orientation: Axis-angle Representation"
@@ -91,6 +91,26 @@ def _rodrigues_scale(a, t, extra=0):
     R, K, K2 = rodrigues(a, S, V), skew(a), skew2(a)
     ks, kv = abs(S) + abs(t * Cc), abs(V) + abs(t * S)
     return [[abs(R[i][j]) + abs(K[i][j]) * ks + abs(K2[i][j]) * kv + extra for j in range(3)] for i in range(3)]
+
+
+def _rodrigues_cap(a, t):
+    """The ceiling on Rodrigues' error where the argument share outgrows the range: whatever sin t
+    and 1 - cos t a computation gets (within [-1, 1] and [0, 2]), R_ij is off by at most
+    2 |K_ij| + 2 |K2_ij|, plus the rounding of terms of those sizes (|R_ij| + |K_ij| + 2 |K2_ij|).
+    It binds where u |t| nears 1 (|t| from about 1e15 in float64, 1e6 in float32), where the first-
+    order share |t cos t| u, |t sin t| u would allow an entry of size 1e-12 an error of 1e93."""
+    a = _mp(a)
+    S, V, _ = _sv(_m(t))
+    R, K, K2 = rodrigues(a, S, V), skew(a), skew2(a)
+    return [[[2 * abs(K[i][j]) + 2 * abs(K2[i][j]), abs(R[i][j]) + abs(K[i][j]) + 2 * abs(K2[i][j])]
+             for j in range(3)] for i in range(3)]
+
+
+def _rv_to_matrix_cap(r):
+    t, a = _unit_of(r)
+    if a is None:
+        return [[[MP.mpf(0), MP.mpf(1 if i == j else 0)] for j in range(3)] for i in range(3)]
+    return _rodrigues_cap(a, t)
 
 
 def _to_matrix(axis, angle):
@@ -255,8 +275,11 @@ register(Formula(
             "exact, sin(t/2) within 2u plus its share, squared and doubled: 5u |V| + |t sin t| u; K^2's "
             "entries a_i a_j (u) and -(a_j^2 + a_k^2) (gamma_2); the products by S and V (u each) and the "
             "sums (u |R_ij| for the last, u for the one before): at most 9u of the scale, c = 10. 1 - cos t "
-            "computed as such would lose every digit of V for |t| < 1e-8 (cos t rounds to 1)",
+            "computed as such would lose every digit of V for |t| < 1e-8 (cos t rounds to 1). Where u |t| "
+            "nears 1 the shares outgrow what sin and 1 - cos t can move (their ranges): the bound is capped "
+            "at 2 |K_ij| + 2 |K2_ij| plus c u (|R_ij| + |K_ij| + 2 |K2_ij|)",
         scale=lambda axis, angle: _rodrigues_scale(axis, angle),
+        cap=lambda axis, angle: _rodrigues_cap(axis, angle),
     ),
     conventions=(C.COLUMN_VECTORS, C.RADIANS, C.ACTIVE_RIGHT_HAND, C.UNIT_NORMAL),
     dtype_domain=_q_domain("axis"),
@@ -365,8 +388,9 @@ register(Formula(
             "and K^2 within 9u |K2_ij|; then Rodrigues as axis_angle.to_matrix (9u): up to 15u, c = 16. "
             "Below |r| = u^(1/4) the series 1 - t^2/6 + t^4/120 and 1/2 - t^2/24 + t^4/720 of sin t / t and "
             "(1 - cos t)/t^2 multiply [r]_x and [r]_x^2 directly (no 0/0 at r = 0, the right gradient: the "
-            "skew generator)",
+            "skew generator). Capped as axis_angle.to_matrix where u |r| nears 1",
         scale=_rv_to_matrix_scale,
+        cap=_rv_to_matrix_cap,
     ),
     conventions=(AA_CONVENTION, C.COLUMN_VECTORS, C.ACTIVE_RIGHT_HAND),
     examples=(Example({"r": [0, 0, 0]}, [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "r = 0: the identity"),),
@@ -390,8 +414,10 @@ register(Formula(
         why="r scaled exactly by a power of two; theta = |r| within 3u (a relative argument error, the "
             "shares theta/2 |sin| and theta/2 |cos|); cos and sin within an ulp (2u); a = r/|r| within 4u; "
             "the product by a_i u: 7u, c = 8. Below |r| = u^(1/4) sin(theta/2)/theta is the series "
-            "1/2 - t^2/48 + t^4/3840 times r (no 0/0; the gradient at 0 is [0; I/2])",
+            "1/2 - t^2/48 + t^4/3840 times r (no 0/0; the gradient at 0 is [0; I/2]). Capped at the range where u |t| nears 1 "
+            "(spec.formula.range_cap: a unit answer is off by at most 1 + |exact_i|)",
         scale=_rv_to_quat_scale,
+        cap=lambda **ex: range_cap(_rv_to_quat(**ex)),
     ),
     conventions=(AA_CONVENTION, Q.QUAT_CONVENTION),
     examples=(Example({"r": [0, 0, 0]}, [1, 0, 0, 0], "r = 0: the identity quaternion"),),

@@ -26,7 +26,7 @@ import math
 
 from . import conventions as C
 from .exact import MP, to_fraction, to_mp, unit_roundoff
-from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register, require_finite
+from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, range_cap, register, require_finite
 from .planes import unit_rule
 from .quaternions import QUAT_CONVENTION, ROTATION_RULE, _from_matrix_domain, _mul_scale, polar_factor, qmul
 from .transforms import AXES, matmul, rotation3
@@ -372,7 +372,8 @@ TO_MATRIX_WHY = ("impl multiplies chapter 4's three elementary rotations (cos an
                  "sum_k 2u |R_0| .. S_k .. |R_2| (the scale: one factor's S_k at a time; the product S_0 S_1 S_2 "
                  "would multiply the argument shares), and each product's dot products (three terms) gamma_3 ~ "
                  "3u of |A||B|: 6u |R_0||R_1||R_2| more, <= 2u of the scale. c = 13 covers 12u with room for "
-                 "second-order terms, and the few underflowing products (eta / 2 each, weighted by entries <= 1)")
+                 "second-order terms, and the few underflowing products (eta / 2 each, weighted by entries <= 1). Capped at the range where u |t| nears 1 "
+                 "(spec.formula.range_cap: a unit answer is off by at most 1 + |exact_i|)")
 
 register(Formula(
     id="euler.to_matrix",
@@ -390,6 +391,7 @@ register(Formula(
                   r"(chapter 4's elementary scales, one at a time, in the product's order)",
         why=TO_MATRIX_WHY,
         scale=_to_matrix_scale,
+        cap=lambda **ex: range_cap(_to_matrix(**ex)),
     ),
     conventions=(EULER_CONVENTION, C.COLUMN_VECTORS, C.RADIANS, C.ACTIVE_RIGHT_HAND),
     bad_input=(("seq", SEQ_RULE),),
@@ -481,7 +483,8 @@ TO_QUAT_WHY = ("impl forms the three half-angle quaternions [cos(t/2), sin(t/2) 
                "analysis: within 3u of its scale per component) and multiplies them in the product's order with "
                "Hamilton's product. First order 3u of T = sum_k |q_0| x .. scale_k .. x |q_2| (one factor's "
                "scale at a time, _mul_scale twice; T >= 3 |q_0| x |q_1| x |q_2|); the first product of two axis quaternions has one nonzero "
-               "term per component (exact but for one rounding, u), the second two (gamma_2, 2u): 12u, c = 13")
+               "term per component (exact but for one rounding, u), the second two (gamma_2, 2u): 12u, c = 13. Capped at the range where u |t| nears 1 "
+               "(spec.formula.range_cap: a unit answer is off by at most 1 + |exact_i|)")
 
 register(Formula(
     id="euler.to_quat",
@@ -499,6 +502,7 @@ register(Formula(
                   r"half-angle quaternions' magnitudes with the k-th one's scale (|c| + h|s|, |s| + h|c|)",
         why=TO_QUAT_WHY,
         scale=_to_quat_scale,
+        cap=lambda **ex: range_cap(_to_quat(**ex)),
     ),
     conventions=(EULER_CONVENTION, QUAT_CONVENTION, C.RADIANS, C.ACTIVE_RIGHT_HAND),
     bad_input=(("seq", SEQ_RULE),),

@@ -51,6 +51,20 @@ class Tolerance:
     # exact inputs -> factor on eta per component, where the algorithm multiplies an underflowed
     # intermediate by something large (None: 1, an underflow costs eta once)
     eta_scale: Callable[..., Any] | None = None
+    # exact inputs -> per component (absolute_i, scale_i): a ceiling on the bound where the answer's
+    # range does what the first-order condition cannot, |computed_i - exact_i| <= absolute_i +
+    # c * (u * scale_i + eta * eta_scale_i); the bound is the smaller of the two (None: no ceiling)
+    cap: Callable[..., Any] | None = None
+
+
+def range_cap(exact):
+    """Tolerance.cap for an output whose every component lies in [-1, 1] (a rotation's entries, a
+    unit quaternion's): an answer in that range is off by at most 1 + |exact_i|, plus the rounding
+    of terms of size 1. Where the first-order condition allows more (an angle so large that u |t|
+    nears 1 moves sin and cos anywhere), the bound is the range's."""
+    if isinstance(exact, (list, tuple)):
+        return [range_cap(x) for x in exact]
+    return [1 + abs(exact), 1]
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ from fractions import Fraction
 
 from . import conventions as C
 from .exact import MP, to_fraction, to_mp, unit_roundoff, vcross, vdot
-from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register, require_finite
+from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, range_cap, register, require_finite
 from .planes import is_unit, unit_rule
 from .transforms import FINITE_RULE, ORTHO_TOL, matmul, orthonormal_to, transpose
 
@@ -237,8 +237,10 @@ register(Formula(
                   r"backward-stable share of cos and sin (exact for an argument within u of theta/2)",
         why="theta/2 is exact (a halving; below the smallest normal it rounds by eta / 2, which the sine "
             "passes on with a factor |a_i| <= 1); cos and sin within an ulp each (2u |x|) plus the share "
-            "|theta/2| |derivative| u of an argument reduced modulo pi/2; the product by a_i adds u: c = 3",
+            "|theta/2| |derivative| u of an argument reduced modulo pi/2; the product by a_i adds u: c = 3. Capped at the range where u |t| nears 1 "
+            "(spec.formula.range_cap: a unit answer is off by at most 1 + |exact_i|)",
         scale=_from_axis_angle_scale,
+        cap=lambda **ex: range_cap(_from_axis_angle(**ex)),
     ),
     conventions=(QUAT_CONVENTION, C.RADIANS, C.ACTIVE_RIGHT_HAND, C.UNIT_NORMAL),
     dtype_domain=unit_domain4("axis"),

@@ -74,3 +74,33 @@ def test_a_pass_reports_its_worst_ratio_and_class():
 
     r = run_law(get_law("rotvec.from_matrix:accuracy"), ImplTarget("numpy"), "float64", PROFILE)
     assert r.status == "pass" and r.severity == "within the bound" and 0 < float(r.worst) <= 1
+
+
+def test_generation_climbs_toward_the_worst_case(monkeypatch):
+    """A target whose error is a narrow peak (a Lorentzian of width 100 at 123456.75 in one input
+    drawn from [0, 1e6]: twice the bound at its top, below a tenth of it 300 away). The thorough
+    profile climbs (Hypothesis's targeted phase, fed each case's ratio) to the top and fails;
+    the same draws without the phase see only its foot (0.60 with the pinned Hypothesis)."""
+    import cgconform.properties.runner as RN
+    from hypothesis import strategies as st
+
+    from cgconform.properties.law import Law
+    from cgconform.properties.target import ImplTarget
+
+    def ratio(x):
+        return 2 / (1 + ((x - 123456.75) / 100) ** 2)
+
+    def check(target, case):
+        r = ratio(float(case["P"][0]))
+        if r > 1:
+            raise Violation(f"ratio {r}", r)
+        return r
+
+    probe = Law("euclid.norm:climb_probe", ("euclid.norm",),
+                lambda dt: st.builds(lambda x: {"P": np.array([x, 0.0, 0.0])}, st.floats(0, 1e6)), check, "a peak")
+    assert "thorough" in RN.CLIMBING
+    climbed = run_law(probe, ImplTarget("numpy"), "float64", "thorough")
+    assert climbed.status == "fail" and float(climbed.worst) > 1.9, climbed.message
+    monkeypatch.setattr(RN, "CLIMBING", ())
+    flat = run_law(probe, ImplTarget("numpy"), "float64", "thorough")
+    assert flat.status == "pass" and float(flat.worst) < 1, flat.message

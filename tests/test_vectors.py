@@ -515,3 +515,30 @@ def test_a_zero_for_a_tiny_angle_fails_the_vectors():
         t = _a_test(fid, "float64", lambda t: 0 < max(abs(V.unnum(x)) for x in np.ravel(t["expected"])) < 1e-17)
         with pytest.raises(Exception):
             V.judge(f, t, np.zeros(np.shape(t["expected"])), "float64")
+
+
+def test_tightness_is_tolerance_over_error_per_id(tmp_path):
+    """`vectors tightness` from a record: the inverse of each judged test's ratio, its median and
+    largest per ID; an exact answer (ratio 0) is counted, not divided by; invalid tests and exact
+    outputs (no ratio) are not judged; an empty record is exit 2, as is neither --record nor --target."""
+    from cgconform.crosscheck import lint as L
+
+    def case(status, ratio, fid="quat.norm"):
+        c = {"law": f"{fid}:accuracy", "dtype": "float64", "status": status, "ratio": ratio, "answer": 1.0}
+        return dict(c, severity="up to 10x") if status == "fail" else c
+
+    cases = {"quat.norm#1": case("pass", 0.5), "quat.norm#2": case("pass", 0.25), "quat.norm#3": case("pass", 0.0),
+             "quat.norm#4": case("fail", 4.0), "quat.norm#5": case("pass", None),
+             "affine.types#1": case("pass", None, "affine.types")}
+    rec = {"schema": "cgconform-record", "schemaVersion": 1, "target": "t", "version": "1", "vectors": {},
+           "cases": cases}
+    (row,) = L.tightness(rec)
+    assert row == {"id": "quat.norm", "judged": 4, "exact": 1, "median": 2.0, "largest": 4.0, "smallest": 0.25}
+    assert "| quat.norm | 4 | 1 | 2 | 4 | 0.25 |" in L.tightness_table([row])
+    p = tmp_path / "rec.json"
+    p.write_text(json.dumps(rec))
+    r = cli("vectors", "tightness", "--record", p)
+    assert r.returncode == 0 and "| quat.norm | 4 | 1 |" in r.stdout, r.stderr
+    p.write_text(json.dumps(dict(rec, cases={"affine.types#1": cases["affine.types#1"]})))
+    assert cli("vectors", "tightness", "--record", p).returncode == 2
+    assert cli("vectors", "tightness").returncode == 2
