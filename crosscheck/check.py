@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import os
 import queue
+import shlex
 import subprocess
 import sys
 import tempfile
@@ -30,6 +31,10 @@ class TargetReport:
     reason: str = ""
     kind: str = ""  # why skipped: not-installed | import-error
     results: list = field(default_factory=list)  # LawResult.to_json() dicts, plus "id"
+    # API variants (Target.variants): the base's {variant: spec IDs}; a variant's report, named
+    # "base[variant]", names its base
+    variants: dict = field(default_factory=dict)
+    variant_of: str = ""
 
     def to_json(self) -> dict:
         return dict(self.__dict__)
@@ -88,7 +93,7 @@ def _last_case(path: str):
 
 def _error(law, dtype, target, message, case):
     inputs = case["inputs"] if case else None
-    replay = (f"cgconform replay {law.name} --target {target} --case '{json.dumps(inputs)}'"
+    replay = (f"cgconform replay {law.name} --target {shlex.quote(target)} --case '{json.dumps(inputs)}'"
               if inputs is not None else "")
     return {"law": law.name, "ids": list(law.ids), "id": law.primary, "target": target, "dtype": dtype,
             "status": "error", "severity": "crashed", "worst": None, "bound": None, "ratio": None, "examples": 0,
@@ -114,7 +119,8 @@ class _Session:
         """The target's report from its header: checked (results to come), skipped or error."""
         h = self.head
         if "name" in h:
-            return TargetReport(h["name"], h["version"], h["conventions"])
+            return TargetReport(h["name"], h["version"], h["conventions"], variants=h.get("variants") or {},
+                                variant_of=h.get("variant_of", ""))
         return TargetReport(self.name, status="skipped" if "skip" in h else "error", reason=h.get("skip") or h.get("error"),
                             kind=h.get("kind", ""))
 
@@ -176,6 +182,33 @@ def check_target(name: str, laws, dtypes, profile="default", seed=None, timeout=
             msg["id"] = law.primary
             report.results.append(msg)
         return report
+
+
+def applies(law, ids, dtypes) -> bool:
+    """Whether check_target runs ``law`` on a target with these spec IDs, in any of ``dtypes``."""
+    return set(law.ids) <= set(ids) and any(d in law.dtypes for d in dtypes)
+
+
+def check_with_variants(name: str, laws, dtypes, profile="default", seed=None, timeout=None, progress=None,
+                        variants=True) -> list[tuple[str, TargetReport]]:
+    """check_target on the target ``name`` and then, with ``variants``, on each of its API variants
+    (Target.variants) as a target of its own, ``name[variant]``, each in its own process: a list of
+    (the name it was checked by, its report), the base's first, then the variants'. A variant that
+    has none of the laws selected (an --id it lacks) is left out: it was not named, so it is not a
+    target that judged nothing; one that has some is judged as any target is (a load error, or
+    nothing judged, is the gate's exit 2)."""
+    base = check_target(name, laws, dtypes, profile, seed, timeout, progress)
+    out = [(name, base)]
+    if not variants or base.status != "checked":
+        return out
+    for variant, ids in base.variants.items():
+        if any(applies(law, ids, dtypes) for law in laws):
+            given = f"{name}[{variant}]"
+            rep = check_target(given, laws, dtypes, profile, seed, timeout, progress)
+            if rep.status != "checked":  # it did not load: its report has the name it was given by
+                rep.name, rep.variant_of = f"{base.name}[{variant}]", base.name
+            out.append((given, rep))
+    return out
 
 
 MAX_INCIDENTS = 3  # crashes or hangs in one vectors group before its other tests are given up
@@ -252,7 +285,7 @@ def _group(session, target_name, fid, g, tc, outcomes) -> dict:
     test = next((t for t in g["tests"] if t["tcId"] == first), None)
     res.update(status="error", severity="crashed", message=f"{where}: {said}{rest}", failing=sorted(set(res.get("failing", [])) | set(crashed)),
                counterexample={"tcId": first, "inputs": test["inputs"]} if test else None,
-               replay=V.replay_command(session.name, fid, first) if test else "")
+               replay=V.replay_command(shlex.quote(session.name), fid, first) if test else "")
     return res
 
 

@@ -146,6 +146,12 @@ def cmd_targets(args) -> int:
     from .targets import builtin_names
 
     rows = _describe_all(builtin_names())
+    # each API variant (name[variant], Target.variants) is a target of its own: described by its
+    # own process too, listed after its base
+    variants = [f"{r['name']}[{v}]" for r in rows if r["status"] == "available" for v in r.get("variants", {})]
+    described = dict(zip(variants, _describe_all(variants)))
+    rows = [x for r in rows for x in [r] + [described[f"{r['name']}[{v}]"] for v in
+                                            (r.get("variants", {}) if r["status"] == "available" else {})]]
     if args.json:
         print(json.dumps(rows, indent=1))
         return EXIT_OK
@@ -156,7 +162,13 @@ def cmd_targets(args) -> int:
         extra = [", ".join(r["dtypes"])] + (["autodiff"] if r["autodiff"] else []) + (
             ["flushes subnormals to zero"] if r["flushes_subnormals"] else [])
         print(f"{r['name']:17} {r['version']:12} {len(r['ids']):3} spec IDs ({'; '.join(extra)})")
+        if r.get("variant_of"):
+            print(f"{'':17} API variant of {r['variant_of']}, judged as a target of its own: {', '.join(r['ids'])}")
+            continue
         print(f"{'':17} {r['conventions']}")
+        if r.get("variants"):
+            print(f"{'':17} API variants: " + ", ".join(f"{r['name']}[{v}] ({len(ids)} spec IDs)"
+                                                      for v, ids in r["variants"].items()))
     return EXIT_OK
 
 
@@ -167,7 +179,7 @@ def cmd_run(args) -> int:
 
     from cgconform.properties import DTYPES, LawResult, all_laws
 
-    from .check import check_target
+    from .check import check_with_variants
     from .report import summary_markdown, summary_table
     from .targets import builtin_names
 
@@ -192,19 +204,22 @@ def cmd_run(args) -> int:
                     show()
 
         t1 = time.time()
-        rep = check_target(name, laws, DTYPES, args.profile, args.seed, None, progress)
+        # the target, then each of its API variants as a target of its own, "name[variant]"
+        reps = check_with_variants(name, laws, DTYPES, args.profile, args.seed, None, progress,
+                                   variants=not args.no_variants)
         with lock:
             state.pop(name, None)
             if tty:
                 print("\r" + " " * 160 + "\r", end="", file=sys.stderr)
             if not args.quiet:
-                if rep.status != "checked":
-                    _err(f"{name:17} {rep.status}: {rep.reason}")
-                else:
-                    bad = sum(r["status"] in ("fail", "error") for r in rep.results)
-                    _err(f"{rep.name:17} {rep.version:12} {len(rep.results):4} law runs, {bad:3} failing, "
-                         f"{time.time() - t1:6.1f}s")
-        return rep
+                for _, rep in reps:
+                    if rep.status != "checked":
+                        _err(f"{rep.name:17} {rep.status}: {rep.reason}")
+                    else:
+                        bad = sum(r["status"] in ("fail", "error") for r in rep.results)
+                        _err(f"{rep.name:17} {rep.version:12} {len(rep.results):4} law runs, {bad:3} failing, "
+                             f"{time.time() - t1:6.1f}s")
+        return reps
 
     # the longest first (jax's eager dispatch makes its targets the slowest), so that the two
     # workers finish together; the report keeps the order of the names
@@ -212,7 +227,7 @@ def cmd_run(args) -> int:
     order = sorted(names, key=lambda n: slow.index(n) if n in slow else len(slow))
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         done = dict(zip(order, pool.map(one, order)))
-    reports = [done[n] for n in names]
+    reports = [rep for n in names for _, rep in done[n]]
     checked = [r for r in reports if r.status == "checked"]
     results = [LawResult.from_json(r) for rep in checked for r in rep.results]
 
@@ -271,7 +286,7 @@ def cmd_check(args) -> int:
     """Every applicable law on each target, each target in its own process (check.py)."""
     from cgconform.properties import DTYPES, all_laws
 
-    from .check import check_target, junit_xml
+    from .check import check_with_variants, junit_xml
 
     if not _names_known("check", args.target):
         return EXIT_USAGE
@@ -282,17 +297,21 @@ def cmd_check(args) -> int:
     reports, stale = [], []
     for name in args.target:
         t0 = time.time()
-        rep = check_target(name, laws, args.dtype or DTYPES, args.profile, args.seed, args.timeout,
-                           _progress(args, name))
+        # the target, then (--variants) each of its API variants as a target of its own, "name[variant]"
+        reps = check_with_variants(name, laws, args.dtype or DTYPES, args.profile, args.seed, args.timeout,
+                                   _progress(args, name), variants=args.variants)
         _progress_done(args)
-        reports.append(rep)
-        st, note = K.apply(rep.results, known, (name, rep.name), vectors=False)
-        stale += [dict(d, targetName=rep.name) for d in st]
-        if note:
-            _err(f"{name}: {note}")
-        if rep.status == "checked" and not args.quiet:
-            n_bad = sum(r["status"] in ("fail", "error") for r in rep.results)
-            _err(f"{rep.name} {rep.version}: {len(rep.results)} law runs, {n_bad} failing, {time.time() - t0:.1f}s")
+        for given, rep in reps:
+            reports.append(rep)
+            st, note = K.apply(rep.results, known, (given, rep.name), vectors=False)
+            stale += [dict(d, targetName=rep.name) for d in st]
+            if note:
+                _err(f"{given}: {note}")
+            if rep.status == "checked" and not args.quiet:
+                n_bad = sum(r["status"] in ("fail", "error") for r in rep.results)
+                _err(f"{rep.name} {rep.version}: {len(rep.results)} law runs, {n_bad} failing")
+        if not args.quiet:
+            _err(f"{name}: {time.time() - t0:.1f}s")
     _show(reports, stale, args.known, "law runs")
     data = {"profile": args.profile, "seed": args.seed, "targets": [r.to_json() for r in reports]}
     if args.known:
@@ -470,11 +489,38 @@ def _recorded(cmd, args, docs, judged=True):
     return rep, None if problems else V.record_of(rep.name, rep.version, docs, outcomes)
 
 
-def cmd_record(args) -> int:
-    folder, docs = _docs(args)
-    if not _names_known("record", [args.target]):
+def cmd_vectors_tightness(args) -> int:
+    """tolerance / error per ID, from a record (``--record``) or a fresh one of ``--target``."""
+    from . import lint as L
+    from . import vectors as V
+
+    if bool(args.record) == bool(args.target):
+        _err("cgconform vectors tightness: give --record FILE or --target NAME (one of them)")
         return EXIT_USAGE
-    rep, rec = _recorded("record", args, docs)
+    rec = V.load_record(args.record) if args.record else _record_now("vectors tightness", args)[1]
+    if rec is None:
+        return EXIT_USAGE
+    rows = L.tightness(rec)
+    if not rows:
+        _err("cgconform vectors tightness: the record holds no test judged against a tolerance")
+        return EXIT_USAGE
+    print(L.tightness_table(rows))
+    if args.json:
+        Path(args.json).write_text(json.dumps({"target": rec["target"], "version": rec["version"], "ids": rows},
+                                              indent=1))
+    return EXIT_OK
+
+
+def _record_now(cmd, args):
+    """(report, record) of ``args.target`` on the vectors now; (None, None) after saying why not."""
+    _, docs = _docs(args)
+    if not _names_known(cmd, [args.target]):
+        return None, None
+    return _recorded(cmd, args, docs)
+
+
+def cmd_record(args) -> int:
+    rep, rec = _record_now("record", args)
     if rec is None:
         return EXIT_USAGE
     Path(args.out).write_text(json.dumps(rec, indent=0, allow_nan=False) + "\n")
@@ -545,6 +591,13 @@ def cmd_bench(args) -> int:
     except ImportError as e:
         _err(f"cgconform bench: scipy is needed as the reference: {e}")
         return EXIT_USAGE
+    if args.regimes:  # accuracy, not speed: impl against scipy where scipy was found ahead
+        rows = bench.regimes(n=args.regimes, backends=("numpy",) if args.no_jax else ("numpy", "jax", "torch"),
+                             progress=lambda r: _err(f"  {r['id']}: done"))
+        print(bench.regimes_markdown(rows))
+        if args.json:
+            Path(args.json).write_text(json.dumps(rows, indent=1))
+        return EXIT_OK
     backends = ("numpy",) if args.no_jax else ("numpy", "jax")
     rows = bench.run(n=args.n, repeats=args.repeats, backends=backends,
                      progress=lambda r: _err(f"  {r['label']}: " + ", ".join(
@@ -581,6 +634,8 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--backend", action="append", choices=["numpy", "jax", "torch"])
     run.add_argument("--id", action="append", help="only laws of this ID (repeatable)")
     run.add_argument("--report", default="report", help="folder for run.md and run.json")
+    run.add_argument("--no-variants", action="store_true",
+                     help="only the targets themselves, not their API variants (name[variant])")
     run.add_argument("--quiet", action="store_true")
     run.set_defaults(fn=cmd_run)
 
@@ -593,7 +648,8 @@ def parser() -> argparse.ArgumentParser:
     ck = sub.add_parser("check", help="check targets (impl, another library's adapter, or yours) against every law",
                         epilog=GATE_EXITS, formatter_class=argparse.RawDescriptionHelpFormatter)
     ck.add_argument("--target", action="append", required=True,
-                    help="impl-numpy | impl-jax | impl-torch | a built-in adapter | module.path:Adapter (repeatable)")
+                    help="impl-numpy | impl-jax | impl-torch | a built-in adapter | module.path:Adapter; "
+                         "name[variant] for one API variant of a target (repeatable)")
     ck.add_argument("--profile", choices=["quick", "default", "thorough"], default="default")
     ck.add_argument("--seed", type=int, default=None, help="random instead of derandomised, with this seed")
     ck.add_argument("--id", action="append", help="only laws of this ID (repeatable)")
@@ -602,6 +658,9 @@ def parser() -> argparse.ArgumentParser:
     ck.add_argument("--junit", help="write JUnit XML to this file")
     ck.add_argument("--timeout", type=float, default=None, help="seconds per law and dtype before the target counts as hung")
     ck.add_argument("--known", help="a known-deviations file: the failures it lists do not fail the run")
+    ck.add_argument("--variants", action="store_true",
+                    help="also each API variant of each target named, judged as a target of its own, name[variant] "
+                         "(the targets named alone by default; name[variant] names one)")
     ck.add_argument("--quiet", action="store_true")
     ck.set_defaults(fn=cmd_check)
 
@@ -629,6 +688,16 @@ def parser() -> argparse.ArgumentParser:
     vc.add_argument("--junit", help="write JUnit XML to this file")
     vc.add_argument("--quiet", action="store_true")
     vc.set_defaults(fn=cmd_vectors_check)
+    vt = vsub.add_parser("tightness", help="per ID, the median and largest tolerance / error of a target "
+                                           "(how much room each tolerance leaves it)")
+    vt.add_argument("--record", help="a record written by `cgconform record`")
+    vt.add_argument("--target", help="record this target now (as `cgconform record`)")
+    vt.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
+    vt.add_argument("--id", action="append", help="only this ID (repeatable; with --target)")
+    vt.add_argument("--timeout", type=float, default=None, help="as for `vectors check`")
+    vt.add_argument("--json", help="write the rows to this file")
+    vt.add_argument("--quiet", action="store_true")
+    vt.set_defaults(fn=cmd_vectors_tightness)
 
     rc = sub.add_parser("record", help="a target's answers and errors on the vectors, for `diff` later",
                         epilog="exit codes: 0 recorded; 2 the target did not load or judged no test, no vectors were "
@@ -664,6 +733,9 @@ def parser() -> argparse.ArgumentParser:
     bn.add_argument("--repeats", type=int, default=5, help="best of this many, interleaved")
     bn.add_argument("--no-jax", action="store_true", help="numpy only")
     bn.add_argument("--json", help="also write the rows to this file")
+    bn.add_argument("--regimes", type=int, nargs="?", const=2000, default=0, metavar="N",
+                    help="instead: accuracy against the exact oracle, impl vs scipy, N seeded inputs per regime "
+                         "(2000 by default; --no-jax: impl on numpy only)")
     bn.set_defaults(fn=cmd_bench)
     return p
 

@@ -7,9 +7,11 @@ import importlib
 import importlib.metadata
 import importlib.util
 import os
+import re
 import traceback
 
 from cgconform.properties import BACKENDS, ImplTarget, Target
+from cgconform.properties.target import VariantTarget
 
 # Built-in adapters: name -> "module:attribute" (modules under cgconform.crosscheck.adapters)
 _A = "cgconform.crosscheck.adapters."
@@ -122,9 +124,27 @@ def builtin_names() -> list[str]:
     return [f"impl-{b}" for b in BACKENDS] + sorted(ADAPTERS)
 
 
+def split_variant(name: str) -> tuple[str, str | None]:
+    """``"pytransform3d[batch]"`` -> ``("pytransform3d", "batch")``; a name without one -> (name, None)."""
+    m = _VARIANT.match(name)
+    return (m.group(1), m.group(2)) if m else (name, None)
+
+
+_VARIANT = re.compile(r"^(.+)\[([^\[\]]+)\]$")
+
+
 def make_target(name: str) -> Target:
     """The target called ``name``. TargetUnavailable (an ImportError) when its library is not
-    installed or its import raises, with the reason; UnknownTarget when no target has that name."""
+    installed or its import raises, with the reason; UnknownTarget when no target has that name.
+    ``base[variant]`` is one API variant of the target ``base`` (Target.variants): UnknownTarget,
+    naming the variants it has, when it has no such variant."""
+    base, variant = split_variant(name)
+    if variant is not None:
+        target = make_target(base)
+        try:
+            return VariantTarget(target, variant)
+        except KeyError as e:
+            raise UnknownTarget(f"unknown target {name!r}: {e.args[0]}") from None
     if name.startswith("impl-") and name[5:] in BACKENDS:
         try:
             return ImplTarget(name[5:])

@@ -17,6 +17,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shlex
 import sys
 
 MARK = "@@cgconform "
@@ -80,11 +81,17 @@ class Traced:
 
 def describe(target) -> dict:
     """The header: what `cgconform targets` and the reports say of a target."""
+    from cgconform.properties.target import VariantTarget
+
     conv = target.describe_conventions() if hasattr(target, "describe_conventions") else target.conventions
     return {"name": target.name, "version": target.version, "conventions": conv, "ids": sorted(target._ops()),
             "dtypes": list(getattr(target, "dtypes", ())), "autodiff": getattr(target, "vjp", None) is not None,
             "docs": getattr(target, "docs", ""),
-            "flushes_subnormals": bool(getattr(target, "flushes_subnormals", False))}
+            "flushes_subnormals": bool(getattr(target, "flushes_subnormals", False)),
+            # the target's API variants (Target.variants), each judged as a target of its own,
+            # ``name[variant]``: {variant: its spec IDs}; a variant names its base
+            "variants": {v: sorted(ops) for v, ops in sorted(target._variants().items())},
+            "variant_of": getattr(target.base, "name", "") if isinstance(target, VariantTarget) else ""}
 
 
 def main(argv=None) -> int:
@@ -113,7 +120,7 @@ def main(argv=None) -> int:
         _send({"error": f"{type(e).__name__}: {e}"})
         return 0
     _send(head)
-    traced = Traced(target, args.case_file, args.target)
+    traced = Traced(target, args.case_file, shlex.quote(args.target))  # 'name[variant]': brackets are a shell glob
     for line in sys.stdin:
         req = json.loads(line)
         if "vectors" in req:

@@ -110,6 +110,8 @@ class Law:
     needs: str | None = None  # a target capability the law uses (e.g. "vjp"); skipped without it
     cost: int = 1  # examples run = the profile's count / cost (an example costs ~cost others)
     bad: tuple = ()  # a rejects law's (argument, rule): the bad-input class it draws
+    # target -> why the law does not apply to it (skipped, not run), or None where it does
+    applies: Callable | None = None
 
     @property
     def primary(self) -> str:
@@ -119,7 +121,8 @@ class Law:
 LAWS: dict[str, Law] = {}
 
 
-def law(name: str, ids, strategy, doc: str, fixed=None, dtypes=("float32", "float64"), needs=None, cost=1, bad=()):
+def law(name: str, ids, strategy, doc: str, fixed=None, dtypes=("float32", "float64"), needs=None, cost=1, bad=(),
+        applies=None):
     """Register the decorated check as a law."""
     ids = (ids,) if isinstance(ids, str) else tuple(ids)
 
@@ -127,7 +130,7 @@ def law(name: str, ids, strategy, doc: str, fixed=None, dtypes=("float32", "floa
         full = name if ":" in name else f"{ids[0]}:{name}"
         if full in LAWS:
             raise ValueError(f"duplicate law {full}")
-        LAWS[full] = Law(full, ids, strategy, check, doc, fixed, dtypes, needs, cost, bad)
+        LAWS[full] = Law(full, ids, strategy, check, doc, fixed, dtypes, needs, cost, bad, applies)
         return check
 
     return deco
@@ -136,6 +139,7 @@ def law(name: str, ids, strategy, doc: str, fixed=None, dtypes=("float32", "floa
 def all_laws() -> list[Law]:
     from . import (affine, axis_angle, conversions, euclid, euler, interpolation, planes, projections,  # noqa: F401
                    quaternions, transforms)  # registration on import
+    from . import policies  # noqa: F401  (after the chapters: it reads their answer sets)
     from . import gradients
 
     gradients.register()  # after the chapters: a gradient law draws its ID's accuracy cases

@@ -3,6 +3,7 @@ edge (it converts to its own library, and to its own conventions, inside ``call`
 from __future__ import annotations
 
 import importlib
+import shlex
 from typing import Callable
 
 import numpy as np
@@ -39,6 +40,10 @@ class Target:
     strict_errors = False
     conventions = "cgconform canonical (spec/conventions.py)"
     dtypes = DTYPES  # the dtypes the target computes in; laws are not run in the others
+    # what the target documents doing with bad input instead of rejecting it: {input kind ("quaternion", "rotation
+    # matrix"), spec ID, or (spec ID, argument): "normalises" (q / |q|) | "projects" (the orthogonal polar factor)
+    # | "other"}; None: nothing declared (impl rejects). The policy laws (properties/policies.py) judge it
+    bad_input_policy: dict | None = None
     # an autodiff target defines ``vjp(formula_id, weights, **inputs) -> {input name: gradient}``,
     # d/dx of sum(weights * f(x)) by its own autodiff; the gradient laws run only where it exists
     vjp = None
@@ -53,6 +58,24 @@ class Target:
 
     def ops(self) -> dict[str, Callable]:
         raise NotImplementedError
+
+    def variants(self) -> dict[str, dict[str, Callable]]:
+        """Other APIs of the same library for some of its ops (a batched function beside the scalar
+        one, a single-item path beside a stack): variant name -> {spec ID: op}, each op as in
+        ``ops``. Each variant is a target judged on its own, ``VariantTarget(self, name)``, called
+        ``name[variant]`` (``make_target("pytransform3d[batch]")``). None by default."""
+        return {}
+
+    def variant_vjp(self, variant: str):
+        """The variant's own vector-Jacobian product (as ``vjp``, for the variant's ops), or None:
+        the base's gradients are not a variant's, so a variant has none unless it gives one."""
+        return None
+
+    def _variants(self) -> dict[str, dict[str, Callable]]:
+        cache = getattr(self, "_variants_cache", None)
+        if cache is None:
+            cache = self._variants_cache = {k: dict(v) for k, v in self.variants().items()}
+        return cache
 
     def supports(self, formula_id: str) -> bool:
         return formula_id in self._ops()
@@ -245,3 +268,39 @@ class OverrideTarget(Target):
         ops.update(self.overrides)
         return ops
 
+
+
+class VariantTarget(Target):
+    """One API variant of a target (``base.variants()[variant]``) as a target of its own, called
+    ``base.name[variant]``: exactly the variant's ops, with the base's version, dtypes, conventions
+    and error policy; no gradients unless the variant gives its own (``base.variant_vjp``) and no
+    documented deviations (the base's are its own API's). KeyError, naming the variants there are,
+    for a variant the base does not have."""
+
+    def __init__(self, base: Target, variant: str):
+        have = base._variants()
+        if variant not in have:
+            raise KeyError(f"{base.name} has no variant {variant!r}; its variants: "
+                           + (", ".join(sorted(have)) or "none"))
+        self.base, self.variant = base, variant
+        self.name = f"{base.name}[{variant}]"
+        self._variant_ops = have[variant]
+        for attr in ("version", "flushes_subnormals", "strict_errors", "dtypes", "conventions", "docs"):
+            setattr(self, attr, getattr(base, attr, getattr(Target, attr, "")))
+        if hasattr(base, "bad_input_policy"):
+            self.bad_input_policy = base.bad_input_policy
+        self.vjp = base.variant_vjp(variant)
+        self.vjp_ids = None
+        # the name a replay command gives (the worker gives the name it was asked for): quoted, as
+        # brackets are a shell glob
+        self.replay_name = shlex.quote(self.name)
+
+    def describe_conventions(self) -> str:
+        describe = getattr(self.base, "describe_conventions", None)
+        return describe() if describe is not None else self.conventions
+
+    def ops(self):
+        return dict(self._variant_ops)
+
+    def variants(self):
+        return {}

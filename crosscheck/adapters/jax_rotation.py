@@ -34,6 +34,9 @@ class JaxRotation(RotationAPI, TensorAdapter):
     # jax's page defers to scipy's (its methods' docstrings are scipy's): the same normalisation
     # (so the gradients of mul and inv are those of q / |q| too); that jax never orthogonalises a
     # matrix is not documented: a finding, not marked. Cited: jax's own page.
+    # the policy laws: from_quat's docstring is scipy's ("Each quaternion will be normalized to unit norm");
+    # no orthogonalisation of a matrix is documented as scipy's is, so none is declared
+    bad_input_policy = {"quaternion": "normalises"}
     documented = {
         **{law: _JAX_DOCS for law in NORMALISES_Q + ("quat.mul:gradient", "quat.inverse:gradient")},
     }

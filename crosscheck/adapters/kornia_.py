@@ -72,6 +72,9 @@ class Kornia(TensorAdapter):
         "eps": "rotation_matrix_to_quaternion eps=1e-8 default kept (a floor on each sqrt radicand)",
         "dtype": "float32 and float64 computed as given (float16/bfloat16 in float32)",
     }
+    # the policy laws: quaternions "normalised internally" (DOCS, QUAT_DOCS, LIE_DOCS as cited below);
+    # matrices are not projected (unchecked unless check_rotation=True), so nothing is declared for them
+    bad_input_policy = {"quaternion": "normalises"}
     # failures that are kornia's documented, deliberate behaviour (still reported)
     documented = {
         # quaternions are normalised internally: "The input is normalized first, so it need not be unit"

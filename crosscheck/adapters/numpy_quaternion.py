@@ -37,6 +37,12 @@ class NumpyQuaternion(Adapter):
         "dtype": "float64 only",
     }
     _API = "https://quaternion.readthedocs.io/en/latest/Package%20API%3A/quaternion/"
+    # the policy laws, as documented (the URLs below): "The quaternion(s) need not be normalized" (as the
+    # documented failures: to_matrix, rotate, rotation vector, Euler angles); from_rotation_matrix: "If rot is
+    # not orthogonal the 'closest' orthogonal matrix is used" (Bar-Itzhack's eigenvector: the polar factor)
+    bad_input_policy = {**{fid: "normalises" for fid in ("quat.to_matrix", "quat.rotate", "rotvec.from_quat",
+                                                         "euler.from_quat")},
+                        **{fid: "projects" for fid in ("quat.from_matrix", "rotvec.from_matrix", "euler.from_matrix")}}
     documented = {
         # "The quaternion(s) need not be normalized" (as_rotation_matrix, as_euler_angles, ...)
         "quat.to_matrix:rejects": _API + "#as_rotation_matrix",

@@ -31,6 +31,9 @@ class PyQuaternion(Adapter):
                      "Quaternion(axis=..) renormalises an axis off unit by > 1e-12 in |a|^2",
         "dtype": "float64 only",
     }
+    # the policy laws: rotation_matrix, rotate, axis / angle, yaw_pitch_roll and slerp "implicitly normalise"
+    # a non-unit quaternion (docs and docstrings, the URLs below); Quaternion(matrix=R) raises: no projection
+    bad_input_policy = {"quaternion": "normalises"}
     # the docs (and docstrings) say these normalise a non-unit quaternion "implicitly"
     _NORM = "https://kieranwynn.github.io/pyquaternion/#rotation_matrix"
     documented = {

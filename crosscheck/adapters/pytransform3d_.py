@@ -8,12 +8,21 @@ axis-angle = rotation vector; Euler angles as (e, i, j, k, extrinsic) with axis 
 The single-rotation functions are the documented API; they call check_* on their input (float64,
 quaternions and axes normalised, matrices checked against 1e-6 and det < 0). Every op loops them
 (per_item), batched or not: pytransform3d.batch_rotations checks nothing, so using it for batched
-inputs would make an op a different function depending on the input's shape."""
+inputs would make an op a different function depending on the input's shape.
+
+The batched API (pytransform3d.batch_rotations: matrices_from_quaternions, quaternions_from_matrices,
+...) is the target's API variant ``batch`` (Target.variants), judged as a target of its own,
+``pytransform3d[batch]``: every op is the batch function called once on the whole (..., core)
+array, with the same conventions converted at the same edge (the axis-angle reordered, the Euler
+name mapped to axis indices, slerp on the short arc). Where a batch function takes no broadcast
+(batch_concatenate_quaternions wants two batches of one shape; quaternion_slerp_batch one pair of
+quaternions and a vector of steps) the edge broadcasts, or loops over the pairs."""
 from __future__ import annotations
 
 import numpy as np
 
 from cgconform.crosscheck.adapters import Adapter, lookup, per_item, theta_axis
+from cgconform.crosscheck.targets import import_library
 from cgconform.properties.target import Unsupported
 
 _AXIS = {"x": 0, "y": 1, "z": 2}
@@ -47,13 +56,15 @@ class Pytransform3d(Adapter):
         "bad input": "check_quaternion normalises (unit=True) silently; check_axis_angle "
                      "normalises the axis and maps the angle to [0, pi]; check_matrix raises "
                      "ValueError when |R R^T - I| > 1e-6 or det R < 0 (strict_check=True); the "
-                     "batch functions check nothing (not used)",
+                     "batch functions check nothing (the variant pytransform3d[batch])",
         "float dtype": "float64 only",
     }
     _API = "https://dfki-ric.github.io/pytransform3d/_apidoc/pytransform3d.rotations."
     Q_DOC = _API + "check_quaternion.html"  # unit=True: "Normalize the quaternion"
     AA_DOC = _API + "norm_axis_angle.html"  # axis normalised, angle to [0, pi], axis sign at pi
     M_DOC = _API + "check_matrix.html"  # tolerance 1e-6; ValueError otherwise (strict_check)
+    # the policy laws: check_quaternion(unit=True) "Normalize the quaternion" (Q_DOC); check_matrix raises
+    bad_input_policy = {"quaternion": "normalises"}
     documented = {
         # check_quaternion normalises silently
         "quat.to_matrix:rejects": Q_DOC, "quat.rotate:rejects": Q_DOC, "quat.to_axis_angle:rejects": Q_DOC,
@@ -149,6 +160,75 @@ class Pytransform3d(Adapter):
             for basis, axis in enumerate("xyz"):
                 ops[f"rotation.{axis}"] = loop(lambda angle, _b=basis: rot(_b, float(angle)), {"angle": ()}, (3, 3))
         ops.update(self._euler_ops())
+        return ops
+
+    def variants(self):
+        try:
+            b = import_library("pytransform3d.batch_rotations", self.distribution)
+        except ImportError:  # a version without the batched API: no variant
+            return {}
+        return {"batch": self._batch_ops(b)}
+
+    def _batch_ops(self, b):
+        """The batched API: spec ID -> op calling the batch function once on the whole array."""
+        ops = {}
+
+        def reorder(a):  # the library's [ax, ay, az, theta] -> the spec's [theta, ax, ay, az]
+            a = np.asarray(a)
+            return theta_axis(a[..., 3], a[..., :3])
+
+        def f64(x):  # the batch functions compute in float64 (np.empty without a dtype)
+            return np.asarray(x, dtype=np.float64)
+
+        def same_shape(*xs):  # the batch functions take batches of one shape: broadcast here
+            return [np.array(x) for x in np.broadcast_arrays(*(f64(x) for x in xs))]  # copies, 0-d kept
+
+        def broadcast(axis, angle):  # (..., 3) and (...) to one batch shape
+            axis, angle = f64(axis), f64(angle)
+            batch = np.broadcast_shapes(axis.shape[:-1], angle.shape)
+            return np.array(np.broadcast_to(axis, batch + (3,))), np.array(np.broadcast_to(angle, batch))
+
+        m_from_q = lookup(b, "matrices_from_quaternions")
+        q_from_m = lookup(b, "quaternions_from_matrices")
+        aa_from_m = lookup(b, "axis_angles_from_matrices")
+        aa_from_q = lookup(b, "axis_angles_from_quaternions")
+        m_from_rv = lookup(b, "matrices_from_compact_axis_angles")
+        qmul = lookup(b, "batch_concatenate_quaternions")
+        qconj = lookup(b, "batch_q_conj")
+        slerp = lookup(b, "quaternion_slerp_batch")
+        rot = lookup(b, "active_matrices_from_angles")
+        eu_ext = lookup(b, "active_matrices_from_extrinsic_euler_angles")
+        eu_int = lookup(b, "active_matrices_from_intrinsic_euler_angles")
+
+        if m_from_q:  # normalize_quaternions=True (its default), as check_quaternion normalises
+            ops["quat.to_matrix"] = lambda q: m_from_q(f64(q))
+        if q_from_m:
+            ops["quat.from_matrix"] = lambda R: q_from_m(f64(R))
+        if aa_from_m:
+            ops["axis_angle.from_matrix"] = lambda R: reorder(aa_from_m(f64(R)))
+        if aa_from_q:
+            ops["quat.to_axis_angle"] = lambda q: reorder(aa_from_q(f64(q)))
+        if m_from_rv:
+            ops["rotvec.to_matrix"] = lambda r: m_from_rv(f64(r))
+            # the documented (axes, angles) form, for unit axes (the spec's axis is one)
+            ops["axis_angle.to_matrix"] = lambda axis, angle: m_from_rv(None, *broadcast(axis, angle))
+        if qmul:
+            ops["quat.mul"] = lambda p, q: qmul(*same_shape(p, q))
+        if qconj:
+            ops["quat.conjugate"] = lambda q: qconj(f64(q))
+        if slerp:
+            # one pair of quaternions and a vector of steps per call: the pairs are looped, each
+            # item's step given as a vector of one; the library's flag for the short arc
+            ops["quat.slerp"] = per_item(lambda q1, q2, u: slerp(q1, q2, np.reshape(u, (1,)), shortest_path=True)[0],
+                                         {"q1": (4,), "q2": (4,), "u": ()}, (4,))
+        if rot:
+            for basis, axis in enumerate("xyz"):
+                ops[f"rotation.{axis}"] = lambda angle, _b=basis: rot(_b, f64(angle))
+        if eu_ext and eu_int:
+            def euler(angles, seq):
+                i, j, k, ext = _seq(seq)
+                return (eu_ext if ext else eu_int)(i, j, k, f64(angles))
+            ops["euler.to_matrix"] = euler
         return ops
 
     def _euler_ops(self):

@@ -4,7 +4,12 @@ jax.scipy.spatial.transform copies scipy's API, so the op table lives in ``Rotat
 adapters use it: scipy on numpy arrays, jax (crosscheck/adapters/jax_rotation.py) on jax arrays.
 The mapping at the edge: quaternions are scalar last [x, y, z, w] (scalar_first only from scipy
 1.14, and never in jax's from_quat), everything else is already cgconform's (active rotations,
-column vectors, upper case intrinsic / lower case extrinsic Euler names, radians)."""
+column vectors, upper case intrinsic / lower case extrinsic Euler names, radians).
+
+scipy's API variant ``single`` (Target.variants; the target ``scipy[single]``): the same ops, but
+each item given to scipy alone, as 1-D input (a single Rotation from a (4,) quaternion, a (3, 3)
+matrix, a (3,) rotation vector, a float angle) and looped over the batch, where the base hands
+scipy the whole batch as one stack."""
 from __future__ import annotations
 
 import inspect
@@ -60,6 +65,11 @@ class RotationAPI:
         """fn on the inputs broadcast over their batch dims and flattened to (N, core...);
         ``arrays`` maps name -> (array, core ndim)."""
         xp = self.xp
+        if getattr(self, "one_at_a_time", False):  # the variant "single": one item, unbatched, per call
+            cores = {name: a.shape[a.ndim - k:] for name, (a, k) in arrays.items()}
+            # np.array: a writable copy of each item (per_item's are read-only views; see below)
+            return per_item(lambda **kw: fn(**{k: np.array(v) for k, v in kw.items()}), cores, out_core)(
+                **{name: a for name, (a, _) in arrays.items()})
         batch = np.broadcast_shapes(*(a.shape[:a.ndim - k] for a, k in arrays.values()))
         n = int(np.prod(batch, dtype=np.int64))
         flat = {}
@@ -102,8 +112,9 @@ class RotationAPI:
 
         def elementary(axis):
             # R_x(angle) etc: from_euler with a single axis (scipy's own elementary rotation)
-            return lambda angle: self._flat(lambda angle: self._as_matrix(Rot.from_euler(axis, angle[:, None])),
-                                            (3, 3), angle=(angle, 0))
+            # (a float angle, one at a time, is a single Rotation)
+            return lambda angle: self._flat(lambda angle: self._as_matrix(
+                Rot.from_euler(axis, angle[:, None] if np.ndim(angle) else float(angle))), (3, 3), angle=(angle, 0))
 
         for axis in "xyz":
             ops[f"rotation.{axis}"] = elementary(axis)
@@ -174,6 +185,11 @@ class ScipyRotation(RotationAPI, Adapter):
     }
     # numpy arrays are always promoted to float64 (scipy/spatial/transform/_rotation.py _promote)
     dtypes = ("float64",)
+    # what the policy laws judge (properties/policies.py): from_quat, "Each quaternion will be normalized to
+    # unit norm" (_DOCS + "from_quat.html"); from_matrix, "If the input is not orthogonal, an approximation is
+    # created by orthogonalizing the input matrix using the method described in [2]", [2] the orthogonal
+    # Procrustes problem: the nearest rotation, the polar factor (_DOCS + "from_matrix.html", 1.17's docstring)
+    bad_input_policy = {"quaternion": "normalises", "rotation matrix": "projects"}
     # from_matrix also orthogonalises a non-orthogonal matrix ("an approximation is created by
     # orthogonalizing the input matrix")
     documented = {
@@ -199,3 +215,13 @@ class ScipyRotation(RotationAPI, Adapter):
 
         # answers in the input's float dtype (scipy computes in float64)
         return {fid: in_input_dtype(fn) for fid, fn in ops.items()}
+
+    def variants(self):
+        """``single``: every op with each item given to scipy alone (``one_at_a_time``), on a copy
+        of this adapter (the base's ops keep the stack)."""
+        import copy
+
+        single = copy.copy(self)
+        single.one_at_a_time = True
+        single._ops_cache = single._variants_cache = None
+        return {"single": single.ops()}

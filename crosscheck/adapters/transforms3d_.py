@@ -48,6 +48,11 @@ class Transforms3d(Adapter):
     _REF = "https://matthew-brett.github.io/transforms3d/reference/transforms3d."
     Q_DOC = _REF + "quaternions.html"
     A_DOC = _REF + "axangles.html"
+    # the policy laws, as documented (Q_DOC): quat2mat "allows quaternions that have not been normalized",
+    # quat2axangle likewise; mat2quat takes the quaternion of the closest rotation (Bar-Itzhack's K, its
+    # maximum eigenvector: the polar factor). rotate_vector (is_normalized=True) and quat2euler document none
+    bad_input_policy = {"quat.to_matrix": "normalises", "quat.to_axis_angle": "normalises",
+                        "quat.from_matrix": "projects"}
     documented = {
         "quat.to_matrix:rejects": Q_DOC + "#quat2mat",  # "allows quaternions that have not been normalized"
         "quat.rotate:rejects": Q_DOC + "#rotate-vector",  # is_normalized=True: "assume q is normalized"

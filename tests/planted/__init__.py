@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from typing import Callable
 
 CHAPTERS = ("affine", "euclid", "planes", "transforms", "projections", "euler", "axis_angle", "quaternions",
-            "interpolation", "conversions", "gradients", "batches")
+            "interpolation", "conversions", "gradients", "batches", "policies")
 
 
 @dataclass(frozen=True)
@@ -25,6 +25,7 @@ class Planted:
     erratum: str = ""  # the seed erratum it transcribes literally, if any
     factory: bool = False  # fn() makes a fresh operation (for bugs that keep state)
     backend: str = "numpy"  # "torch": fn takes and returns torch tensors (a wrong gradient, for the gradient laws)
+    policy: tuple = ()  # (key, policy) pairs: the target's declared bad_input_policy (properties/policies.py)
 
     def op(self) -> Callable:
         return self.fn() if self.factory else self.fn
@@ -47,7 +48,10 @@ def planted_target(p: Planted):
 
     if p.backend != "numpy":
         return _tensor_override()(ImplTarget(p.backend), p.id, p.op(), name=f"planted:{p.name}")
-    return OverrideTarget(ImplTarget("numpy"), {p.id: p.op()}, name=f"planted:{p.name}")
+    target = OverrideTarget(ImplTarget("numpy"), {p.id: p.op()}, name=f"planted:{p.name}")
+    if p.policy:
+        target.bad_input_policy = dict(p.policy)
+    return target
 
 
 def _tensor_override():
