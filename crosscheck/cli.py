@@ -416,7 +416,9 @@ def cmd_vectors_export(args) -> int:
     print(f"wrote {len(paths)} vectors files ({n} tests) and schema.json to {out} in {time.time() - t0:.0f}s")
     if V.LINT_KNOWN:
         ids = sorted({p.split(" ", 1)[0] for p in V.LINT_KNOWN})
-        print(f"tolerance lint: {len(V.LINT_KNOWN)} tests of {len(ids)} IDs still accept a wrong answer, known and "
+        tests = {p.split(":", 1)[0] for p in V.LINT_KNOWN}  # "ID tcId N (dtype)"
+        print(f"tolerance lint: {len(tests)} tests of {len(ids)} IDs still accept a wrong answer ({len(V.LINT_KNOWN)} "
+              "wrong answers accepted), known and "
               f"listed in crosscheck/lint.py KNOWN ({', '.join(ids)})")
     return EXIT_OK
 
