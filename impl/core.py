@@ -258,6 +258,19 @@ def _native(x):
     return None
 
 
+def constant(x):
+    """x, with no gradient through it (jax's stop_gradient, torch's detach; numpy has none): for a
+    correction term of the size of u whose autodiff would go through error-free transformations,
+    where the reverse pass of Veltkamp's split, f g - (f g - g), is not exact and errs by 2^-26."""
+    if array_api_compat.is_torch_array(x):
+        return x.detach()
+    if array_api_compat.is_jax_array(x):
+        import jax
+
+        return jax.lax.stop_gradient(x)
+    return x
+
+
 def frexp(xp, x):
     """(f, e) with x = f 2^e, f in [0.5, 1) (0, inf and NaN as the library gives them)."""
     lib = _native(x)

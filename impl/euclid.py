@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from cgconform.spec.errors import DomainError
 
-from .core import asarrays, implements, is_traced, lastdot, need_shape, reject, to_binade, unit_roundoff
+from .core import asarrays, constant, implements, is_traced, lastdot, need_shape, reject, to_binade, unit_roundoff
 
 __all__ = ["dot", "cross", "norm", "distance", "normalize", "angle", "perpendicular",
            "vector_projection", "scalar_projection"]
@@ -122,7 +122,8 @@ def _norm_accurate(xp, P):
     h, l = _sumsq_dd(xp, xp.where(fin[..., None], s, xp.zeros_like(s)))
     pos = h > 0
     n, c = _sqrt_dd(xp, h, l, pos)
-    return xp.where(fin, xp.where(pos, n + c, h * 0), plain) * inv
+    # the gradient through n = sqrt(fl(s . s)) alone: c ~ u n only corrects the value
+    return xp.where(fin, xp.where(pos, n + constant(c), h * 0), plain) * inv
 
 
 @implements("euclid.norm")

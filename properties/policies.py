@@ -62,6 +62,7 @@ import numpy as np
 from hypothesis import strategies as st
 
 from cgconform.spec import exact as X
+from cgconform.spec import transforms as T
 from cgconform.spec.errors import DomainError
 from cgconform.spec.exact import MP
 from cgconform.spec.formula import get
@@ -343,13 +344,15 @@ def _p(dtype):
 
 def bad_quaternions(dtype):
     """Non-unit quaternions: unit directions of every kind (chapter 8's strategy, in float64) scaled by
-    2^e (e in [-10, 10]) or by 1 +- 2^-k (k from 3 to p - 6: beyond the domain's 8u), and directions
+    m 2^k (m in [1, 2), k in [-10, 9]) or by 1 +- 2^-k (k from 3 to p - 6: beyond the domain's 8u), and directions
     perturbed by 2^-k noise; rounded to the dtype, nonzero."""
     from .quaternions import unit_quaternions
 
     p = _p(dtype)
     d = unit_quaternions(np.float64)
-    scale = st.one_of(st.floats(-10.0, 10.0).map(lambda e: 2.0 ** e),
+    # m 2^k with m in [1, 2): exact, where 2.0 ** e for a real e would be the platform's pow
+    scale = st.one_of(st.builds(lambda m, k: math.ldexp(m, k), st.floats(1.0, 2.0, exclude_max=True),
+                                st.integers(-10, 9)),
                       st.builds(lambda k, s: 1.0 + s * 2.0 ** -k, st.integers(3, p - 6), st.sampled_from([1.0, -1.0])))
     noise = st.builds(lambda v, k: np.asarray(v) * 2.0 ** -k, st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4),
                       st.integers(1, p - 6))
@@ -358,23 +361,39 @@ def bad_quaternions(dtype):
 
 
 def _well_conditioned(M) -> bool:
+    """det M > 0 and the singular values within a factor 4 (the eigenvalues of M^T M within 16),
+    decided on M's exact values (Fractions, and mpmath's symmetric eigensolver at the oracle's
+    precision), never by the platform's LAPACK: the draws must be the same on every CPU."""
     if not np.all(np.isfinite(M)):
         return False
-    s = np.linalg.svd(np.asarray(M, dtype=np.float64), compute_uv=False)
-    return bool(np.linalg.det(np.asarray(M, dtype=np.float64)) > 0 and s[-1] > 0 and s[0] <= 4 * s[-1])
+    F = X.fractions_of(np.asarray(M, dtype=np.float64))
+    det = (F[0][0] * (F[1][1] * F[2][2] - F[1][2] * F[2][1]) - F[0][1] * (F[1][0] * F[2][2] - F[1][2] * F[2][0])
+           + F[0][2] * (F[1][0] * F[2][1] - F[1][1] * F[2][0]))
+    if not det > 0:
+        return False
+    G = T.matmul(T.transpose(F), F)
+    lam = sorted(MP.eigsy(MP.matrix([[X.to_mp(x) for x in row] for row in G]), eigvals_only=True))
+    return bool(lam[0] > 0 and lam[-1] <= 16 * lam[0])
+
+
+def _product(A, B) -> np.ndarray:
+    """A B exactly, rounded once to float64 (no BLAS: the same bits on every CPU)."""
+    P = T.matmul(X.fractions_of(np.asarray(A, dtype=np.float64)), X.fractions_of(np.asarray(B, dtype=np.float64)))
+    return np.array([[float(x) for x in row] for row in P])
 
 
 def bad_matrices(dtype):
     """Non-orthogonal matrices with det > 0 and singular values within a factor 4: rotations (chapter
-    8's, in float64) scaled by 2^e (e in [-4, 4]), times I + 2^-k E (E entries in [-1, 1], k from 2 to
+    8's, in float64) scaled by m 2^k (m in [1, 2), k in [-4, 3]), times I + 2^-k E (E entries in [-1, 1], k from 2 to
     p - 6), and general matrices (entries in [-1, 1]); rounded to the dtype."""
     from .quaternions import rotation_matrices
 
     p = _p(dtype)
     R = rotation_matrices(np.float64)
     E = st.lists(st.floats(-1.0, 1.0), min_size=9, max_size=9).map(lambda v: np.asarray(v).reshape(3, 3))
-    scaled = st.builds(lambda r, e: cast(dtype, np.asarray(r) * 2.0 ** e), R, st.floats(-4.0, 4.0))
-    perturbed = st.builds(lambda r, e, k: cast(dtype, np.asarray(r) @ (np.eye(3) + e * 2.0 ** -k)), R, E,
+    scaled = st.builds(lambda r, m, k: cast(dtype, np.asarray(r) * math.ldexp(m, k)), R,
+                       st.floats(1.0, 2.0, exclude_max=True), st.integers(-4, 3))
+    perturbed = st.builds(lambda r, e, k: cast(dtype, _product(r, np.eye(3) + e * 2.0 ** -k)), R, E,
                           st.integers(2, p - 6))
     general = E.map(lambda m: cast(dtype, m))
     return st.one_of(scaled, perturbed, general).filter(_well_conditioned)
@@ -412,7 +431,7 @@ def _slightly_off(dtype):
     library that projects only beyond a tolerance (scipy: |R R^T - I| > 1e-12) answers for M itself."""
     R = np.array([[0.36, 0.48, -0.8], [-0.8, 0.6, 0.0], [0.48, 0.64, 0.6]])
     E = np.array([[0.0, 1.0, -0.5], [0.25, 0.0, 0.75], [-1.0, 0.5, 0.0]])
-    return [R @ (np.eye(3) + 2.0 ** -(_p(dtype) - 12) * E), R @ (np.eye(3) + 2.0 ** -(_p(dtype) - 20) * E.T)]
+    return [_product(R, np.eye(3) + 2.0 ** -(_p(dtype) - 12) * E), _product(R, np.eye(3) + 2.0 ** -(_p(dtype) - 20) * E.T)]
 
 
 def _fixed(formula_id: str):
