@@ -19,9 +19,12 @@ a zero for a tiny answer is not). The
 errata's literal versions are right to a few ulps away from their bad regimes: there they are
 rounding, not wrong. Euler-angle sets (judged on the rotation they build) are not linted.
 
-A wrong answer that the inputs' own rounding reaches (rounding each input component by u moves the
-exact answer that far: lint.input_rounding_reach, measured on the oracle) is excused, and the test
-flagged IllConditioned: there no answer can be told wrong by its distance, only by being finite.
+A wrong answer that the inputs' own rounding reaches (rounding each input component by up to 32 times
+its rounding, u |x| or eta / 2 on the subnormal grid, moves the exact answer that far:
+lint.input_rounding_reach, measured on the oracle) is excused, and the test flagged IllConditioned:
+there no answer can be told wrong by its distance, only by being finite (a rotation by 5e-324, whose
+axis lies in entries on the subnormal grid; an angle of 7.7e6 in float32, which its rounding moves
+by more than 2 pi).
 """
 from __future__ import annotations
 
@@ -34,7 +37,7 @@ import numpy as np
 from cgconform.properties.accuracy import flat
 
 ROUNDING = 64  # "rounding": up to 64 u of the answer's largest component (an inverse rotation by 32 u is one)
-REACH = 32  # within 32 times the inputs' rounding reach: the spec's c (at most 32) on a first-order condition
+REACH = 32  # the inputs rounded by up to 32 u: the spec's c (at most 32) on their rounding
 QUATERNION_KINDS = ("quaternion", "unit_quaternion", "quaternion_set")
 
 
@@ -142,10 +145,25 @@ def float32_answer(formula, test):
 
 
 def input_rounding_reach(formula, test, dtype_name) -> list | None:
-    """How far rounding the inputs moves the exact answer, per output component (flat floats): the
-    sum over the input components x_j of |oracle(x + u |x_j| e_j) - oracle(x)| and the same for -u,
-    the larger, u the group's unit roundoff (a first-order componentwise condition, measured on the
-    oracle, not taken from the spec's bound). None where a perturbed input leaves the domain."""
+    """How far rounding the inputs by up to REACH times their rounding moves the exact answer, per output
+    component (flat floats): the larger of rounding_reach over k = 1 .. REACH and REACH times
+    rounding_reach at k = 1. The grid of k finds what a single sample misses where the answer is not
+    linear in the inputs at that scale: an angle whose rounding at 32 u |t| passes 2 pi turns a
+    quaternion's sign, an axis that a 32 u rounding turns anywhere. REACH times the first move covers
+    an answer linear in the inputs, or one a rounding by u already moves anywhere (sin of 1e300).
+    None where a perturbed input leaves the oracle's domain."""
+    first, whole = rounding_reach(formula, test, dtype_name, (1,)), rounding_reach(formula, test, dtype_name, range(1, REACH + 1))
+    if first is None or whole is None:
+        return None
+    return [max(REACH * a, b) for a, b in zip(first, whole)]
+
+
+def rounding_reach(formula, test, dtype_name, sizes) -> list | None:
+    """Per output component (flat floats), the sum over the input components x_j of the largest move
+    of the exact answer when x_j alone moves by k r_j, k = +-each of ``sizes``, r_j = max(u |x_j|,
+    eta / 2) (its rounding to the float grid: relative where x_j is normal, eta / 2 below, a zero
+    too), u the group's unit roundoff: a componentwise condition measured on the oracle, not taken
+    from the spec's bound. None where a moved input leaves the oracle's domain."""
     from cgconform.properties.accuracy import exact_inputs
     from cgconform.spec import exact as X
 
@@ -154,40 +172,38 @@ def input_rounding_reach(formula, test, dtype_name) -> list | None:
     dtype = np.dtype(dtype_name)
     ex = exact_inputs(formula, case_of(formula, test, dtype_name))
     u = Fraction(X.unit_roundoff(dtype))
+    half_eta = Fraction(X.eta(dtype)) / 2
     base = [X.to_mp(v) for v in flat(formula.oracle(**ex))]
     reach = [X.MP.mpf(0)] * len(base)
-    for arg in formula.inputs:
-        v = ex[arg.name]
-        if not isinstance(v, (list, Fraction)):
-            continue
-        n = len(flat(v))
-        for j in range(n):
-            worst = [X.MP.mpf(0)] * len(base)
-            for sign in (1, -1):
-                vals = flat(v)
-                vals = [x * (1 + sign * u) if i == j else x for i, x in enumerate(vals)]
-                if vals == flat(v):
-                    continue
-                moved = dict(ex)
-                moved[arg.name] = np.reshape(np.asarray(vals, dtype=object), np.shape(np.asarray(v, dtype=object))).tolist() \
-                    if isinstance(v, list) else vals[0]
-                try:
+    try:
+        for arg in formula.inputs:
+            v = ex[arg.name]
+            if not isinstance(v, (list, Fraction)):
+                continue
+            n = len(flat(v))
+            for j in range(n):
+                worst = [X.MP.mpf(0)] * len(base)
+                for step in (sign * k for k in sizes for sign in (1, -1)):
+                    vals = [x + step * max(u * abs(x), half_eta) if i == j else x for i, x in enumerate(flat(v))]
+                    moved = dict(ex)
+                    moved[arg.name] = np.reshape(np.asarray(vals, dtype=object), np.shape(np.asarray(v, dtype=object))).tolist() \
+                        if isinstance(v, list) else vals[0]
                     got = [X.to_mp(x) for x in flat(formula.oracle(**moved))]
-                except (ValueError, ZeroDivisionError, ArithmeticError):
-                    return None
-                worst = [max(w, abs(g - b)) for w, g, b in zip(worst, got, base)]
-            reach = [r + w for r, w in zip(reach, worst)]
+                    worst = [max(w, abs(g - b)) for w, g, b in zip(worst, got, base)]
+                reach = [r + w for r, w in zip(reach, worst)]
+    except (ValueError, ZeroDivisionError, ArithmeticError):
+        return None
     return [float(r) for r in reach]
 
 
-def within_input_rounding(w, members, reach, factor=REACH) -> bool:
-    """Every component of w is within ``factor`` times the inputs' rounding reach of some right answer."""
-    return any(all(abs(a - b) <= factor * r for a, b, r in zip(w, m, reach)) for m in members)
+def within_input_rounding(w, members, reach) -> bool:
+    """Every component of w is within the inputs' rounding reach of some right answer."""
+    return any(all(abs(a - b) <= r for a, b, r in zip(w, m, reach)) for m in members)
 
 
 def lint_test(formula, test, dtype_name, wrong, reach=None) -> tuple[list[str], list[str]]:
     """The wrong answers ``wrong`` [(name, answer)] this test accepts though they differ by more than
-    rounding: (problems, excused). A wrong answer within REACH times the reach of the inputs' own rounding
+    rounding: (problems, excused). A wrong answer within the reach of the inputs' own rounding (by REACH u)
     (input_rounding_reach, a callable giving it, called only when needed) is excused: the problem itself
     cannot tell it from the right one there (an angle of 1e300, where sin is determined only to the
     argument's rounding; a point on a plane to within its coordinates' rounding). The test is flagged
@@ -247,17 +263,13 @@ def wrong_answers(formula, test, dtype_name, f32=None, literal_answers=()) -> li
 # its bound (issue 14, item 2). Their findings are printed by the export, not raised; every other ID's
 # are export errors, and an ID listed here that lints clean is one too (take it off the list).
 KNOWN = {
-    "rotation.align": "near antiparallel (sin phi ~ 1e-6 and below) the axis is ill-conditioned and the bound's "
-                      "1/sin phi is the problem's, but the first-order reach of the inputs' rounding, measured one "
-                      "component at a time, falls short of it",
-    "axis_angle.interpolate": "as rotation.align, for the great circle's axis B near antiparallel axes",
-    "euler.to_quat": "angles where u |t| nears 1 (7.7e6 in float32): the first-order reach of the angle's "
-                     "rounding falls short of the argument share the bound allows",
-    "euler.to_matrix": "as euler.to_quat (6.9e16 in float64)",
-    "axis_angle.from_matrix": "subnormal entries (a rotation by 5e-324): the axis is lost to underflow (the "
-                              "bound's eta / |v|), which relative perturbations of the inputs do not reach",
-    "bezier.cubic": "control points of 1e64 beside 1e44: the tolerance of the small point's terms is the "
-                    "large ones' (normwise in the points)",
+    "rotation.align": "two tests near antiparallel where a tolerance per component cannot say what is wrong: "
+                      "a half-turn whose axis the rounding of a x b = (1e-234, 0, 0) may turn towards e_y "
+                      "(every entry of the mirrored half-turn is within its own reach, |R_01| and |R_10| up to "
+                      "1 at 45 degrees, though not all at once: R_01 = R_10 for a half-turn); and a float32 pair "
+                      "1e-7 rad from antiparallel, where the box of a x b's rounding (each component apart, "
+                      "each able to cancel to 0) lets the axis reach e_y and R_11 = 1, which the inputs' own "
+                      "rounding does not",
 }
 
 

@@ -588,12 +588,12 @@ def build(formula, memo=None) -> dict:
 def _reach(formula, test, dtype_name, mkey, memo):
     """The lint's input-rounding reach of a test (exact: memoised), as a callable."""
     def reach():
-        hit = memo.get("input-rounding-reach", mkey) if memo is not None else None
+        hit = memo.get("input-rounding-reach-grid-32u", mkey) if memo is not None else None
         if hit is not None:
             return hit["reach"]
         r = L.input_rounding_reach(formula, test, dtype_name)
         if memo is not None:
-            memo.put("input-rounding-reach", mkey, {"reach": r})
+            memo.put("input-rounding-reach-grid-32u", mkey, {"reach": r})
         return r
 
     return reach
@@ -733,7 +733,9 @@ def _header(formula, groups, n) -> dict:
         "metric": "exact" if t is None else "absolute error per component",
         "bound": None if t is None else {
             "rule": "|got_i - expected_i| <= tolerance_i; tolerance_i = c (u scale_i + eta eta_scale_i) at the exact "
-                    "inputs plus |exact_i - expected_i|, rounded up; toleranceFTZ, where a test has it, is the "
+                    "inputs, or the spec's ceiling where that is lower (the range of a component, or a "
+                    "componentwise account, named in why), plus |exact_i - expected_i|, rounded up; "
+                    "toleranceFTZ, where a test has it, is the "
                     "tolerance for a target that flushes subnormals to zero (eta the smallest normal)",
             "c": t.c, "condition": t.condition, "why": t.why,
             "unitRoundoff": {d: X.unit_roundoff(d) for d in DTYPES}, "eta": {d: X.eta(d) for d in DTYPES}},

@@ -128,14 +128,15 @@ def _points_u(points, u):
 
 @implements("bezier.cubic")
 def bezier_cubic(points, u):
-    """P(u) = [u^3 u^2 u 1] M [p0 p1 p2 p3]^T: the coefficients c = M p, then Horner in u."""
+    """P(u) = [u^3 u^2 u 1] M [p0 p1 p2 p3]^T, evaluated as the same polynomial in the Bernstein form
+    sum_j B_j(u) p_j: the matrix form's monomial coefficients M p cancel (up to 8 max|p| for an answer
+    in the points' hull), losing the small points beside large ones; the weights are all >= 0. Exactly
+    p0 at u = 0 and p3 at u = 1."""
     xp, points, u = _points_u(points, u)
     p0, p1, p2, p3 = _rows(points)
-    c3 = ((3 * p1 - p0) - 3 * p2) + p3
-    c2 = (3 * p0 - 6 * p1) + 3 * p2
-    c1 = 3 * (p1 - p0)
     w = u[..., None]
-    out = ((c3 * w + c2) * w + c1) * w + p0
+    v = 1 - w
+    out = ((v * v * v * p0 + 3 * w * v * v * p1) + 3 * w * w * v * p2) + w * w * w * p3
     return _checked(xp, out, _point_checks(xp, points, u))
 
 

@@ -93,7 +93,11 @@ def component_bounds(formula: Formula, ex: dict, dtype, flush: bool = False, set
     bounds = [bound_of(formula, dtype, s, flush, e) for s, e in zip(scales, etas)]
     if tol.cap is None:
         return bounds
-    caps = flat(cached("cap", formula, "", ex, lambda: tol.cap(**ex)))
+    if tol.cap_rounding:
+        rounding = {"u": X.MP.mpf(X.unit_roundoff(dtype)), "eta": X.MP.mpf(X.eta(dtype, flush))}
+        caps = flat(cached("cap", formula, f"{dtype}{'/flush' if flush else ''}", ex, lambda: tol.cap(**ex, **rounding)))
+    else:
+        caps = flat(cached("cap", formula, "", ex, lambda: tol.cap(**ex)))
     return [min(b, X.to_mp(a) + bound_of(formula, dtype, s, flush, e))
             for b, (a, s), e in zip(bounds, zip(caps[0::2], caps[1::2]), etas)]
 

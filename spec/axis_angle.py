@@ -538,6 +538,114 @@ def cross_terms(a, b):
     return [p + q for p, q in prods]
 
 
+INTERP_C, ALIGN_C = 10.0, 8.0  # the formulas' c, also the backward error their ceilings allow a x b
+
+
+def _in_range(pair, exact):
+    """A ceiling pair [absolute, scale], or range_cap's where that is lower (a component in [-1, 1])."""
+    return pair if pair[0] < 1 + abs(exact) else range_cap(exact)
+
+
+def cross_box(a, b, u, eta, backward):
+    """(c, D): c = a x b exactly and D_k the reach of its computed component k, backward (u T_k + eta)
+    (cross_axis_error)."""
+    T = [p + q for p, q in ([to_mp(x) for x in pair] for pair in vcross_products(a, b))]
+    D = [backward * (u * t + eta) if t != 0 else MP.mpf(0) for t in T]
+    return [to_mp(x) for x in vcross(a, b)], D
+
+
+def axis_products_error(c, D, B, u):
+    """Per (i, j), how far B^_i B^_j can be from B_i B_j, B^ = c^ / |c^| for c^ in the box c +- D
+    (cross_box), plus the normalisation's rounding (3u per component). Bounding B^_i and B^_j apart
+    misses that they share |c^|: an axis that the box turns anywhere on the half great circle through
+    e_x and (0, -1, 1)/sqrt 2 has |B^_x B^_z| <= 1/(2 sqrt 2), not 1 (the tolerance lint found a
+    mirrored half-turn passing there). Diagonal: B^_i^2 = x^2 / (x^2 + o^2), monotone in x = |c^_i| and
+    the rest's norm o. Off the diagonal: g = x y / (x^2 + y^2 + m^2) (x, y = |c^_i|, |c^_j|, m = |c^_k|)
+    has no stationary point inside a box with m > 0 (and is constant on rays where m = 0), so its
+    largest value is on an edge: at x = sqrt(y^2 + m^2) clamped, for y at either end (and the same with
+    x and y swapped); its smallest is at least x_lo y_lo / (x_hi^2 + y_hi^2 + m_hi^2)."""
+    if all(abs(x) <= d for x, d in zip(c, D)):  # c^ may be 0: any unit axis, |B^_i B^_j| <= 1/2 off the diagonal
+        return [[max(1 - B[i] ** 2, B[i] ** 2) + 7 * u if i == j else abs(B[i] * B[j]) + MP.mpf(1) / 2 + 7 * u
+                 for j in range(3)] for i in range(3)]
+    lo = [max(0, abs(x) - d) for x, d in zip(c, D)]
+    hi = [abs(x) + d for x, d in zip(c, D)]
+    definite = [abs(x) > d for x, d in zip(c, D)]  # the sign of c^_k is c_k's
+
+    def g(x, y, m):
+        den = x * x + y * y + m * m
+        return x * y / den if den != 0 else MP.mpf(1) / 2
+
+    def clamp(v, a, b):
+        return min(max(v, a), b)
+
+    out = [[MP.mpf(0)] * 3 for _ in range(3)]
+    for i in range(3):
+        for j in range(3):
+            exact = B[i] * B[j]
+            if i == j:
+                o_lo = MP.sqrt(sum(lo[k] ** 2 for k in range(3) if k != i))
+                o_hi = MP.sqrt(sum(hi[k] ** 2 for k in range(3) if k != i))
+                top = hi[i] ** 2 / (hi[i] ** 2 + o_lo ** 2) if hi[i] ** 2 + o_lo ** 2 != 0 else MP.mpf(1)
+                bot = lo[i] ** 2 / (lo[i] ** 2 + o_hi ** 2) if lo[i] ** 2 + o_hi ** 2 != 0 else MP.mpf(0)
+                worst = max(top - exact, exact - bot)
+            else:
+                k = 3 - i - j
+                cands = []
+                for y in (lo[j], hi[j]):
+                    cands.append(g(clamp(MP.sqrt(y * y + lo[k] ** 2), lo[i], hi[i]), y, lo[k]))
+                for x in (lo[i], hi[i]):
+                    cands.append(g(x, clamp(MP.sqrt(x * x + lo[k] ** 2), lo[j], hi[j]), lo[k]))
+                top = min(max(cands), MP.mpf(1) / 2)
+                bot = lo[i] * lo[j] / (hi[i] ** 2 + hi[j] ** 2 + hi[k] ** 2) if lo[i] * lo[j] != 0 else MP.mpf(0)
+                if definite[i] and definite[j] and exact != 0:
+                    worst = max(top - abs(exact), abs(exact) - bot)
+                else:
+                    worst = abs(exact) + top
+            out[i][j] = worst + 7 * u
+    return out
+
+
+def cross_axis_error(a, b, n, B, u, eta, backward):
+    """Per component, how far the unit axis B = c / n (c = a x b, n = |c|) computed by any method that
+    forms c's components from the products a_i b_j and normalises can be from B: (e, G), G the cross
+    product's relative error |dc| / n.
+
+    Each c_k is within D_k = backward (u T_k + eta), the formula's c (T_k = |a_i b_j| +
+    |a_j b_i|, cross_terms: a plain cross product is within 2u T_k + eta, its two products' and their
+    difference's roundings and each product's underflow eta / 2, and directions normalised first add
+    4u T_k; exactly 0 where T_k = 0: products of exact zeros are exact zeros), so c within G n,
+    G = |D| / n. With x = dc / n, c / |c| moves by P x + r, P = I - B B^T,
+    |r_i| <= 15.5 |B_i| |x|^2 + 4.875 |x_i| |x| for |x| <= 1/4
+    (Taylor of (1 + g)^(-1/2), g = 2 B.x + |x|^2); for any G, the range over the box of c's errors
+    (below); the smaller; normalising in floats adds 3u. Exact zeros of a x b
+    whose products are zero keep the axis; the normwise account (u |T| / n on every component) cannot
+    see that (the tolerance lint found answers with the axis in the wrong half-space passing)."""
+    c, D = cross_box(a, b, u, eta, backward)
+    G = MP.sqrt(sum(d * d for d in D)) / n
+    # any size of error: B^_i = x / sqrt(x^2 + o^2), x = c^_i in [c_i - D_i, c_i + D_i], o the rest's
+    # norm in [o_min, o_max], is monotone in x and o, so its range is that of the box's corners. Where
+    # the axis is lost (a 1e-38 axis beside a 1e-21 error) a component the error cannot reach (R_zz
+    # of a half-turn about y or x) stays known, and a sign the error cannot flip stays
+    def unit(x, o):
+        return x / MP.sqrt(x * x + o * o) if x != 0 or o != 0 else None
+
+    if all(abs(x) <= d for x, d in zip(c, D)):  # c^ may be 0: no axis (a library takes any it likes)
+        return [1 + abs(x) + 3 * u for x in B], G
+    e = []
+    for i in range(3):
+        rest = [k for k in range(3) if k != i]
+        o_min = MP.sqrt(sum(max(0, abs(c[k]) - D[k]) ** 2 for k in rest))
+        o_max = MP.sqrt(sum((abs(c[k]) + D[k]) ** 2 for k in rest))
+        lo, hi = c[i] - D[i], c[i] + D[i]
+        top = unit(hi, o_min if hi > 0 else o_max)
+        bot = unit(lo, o_max if lo >= 0 else o_min)
+        e.append(1 + abs(B[i]) if top is None or bot is None else max(top - B[i], B[i] - bot))
+    if G <= MP.mpf(1) / 4:
+        e = [min(e[i], sum(abs((1 if i == k else 0) - B[i] * B[k]) * D[k] for k in range(3)) / n
+                 + MP.mpf("15.5") * abs(B[i]) * G * G + MP.mpf("4.875") * (D[i] / n) * G) for i in range(3)]
+    return [x + 3 * u for x in e], G
+
+
 def _interp_parts(a1, a2, k):
     """(c, n, phi, B, w) exactly: c = a1 x a2, n = |c|, phi = atan2(n, a1 . a2), B = c / n (the
     defined perpendicular where c = 0), w = B x a1."""
@@ -579,6 +687,30 @@ def _interpolate_scale(a1, theta1, a2, theta2, k):
     return [st] + [(abs(to_mp(x)) + abs(y)) * (1 + kp) + cond + abs(z) for x, y, z in zip(a1, w, ak)]
 
 
+def _interpolate_cap(a1, theta1, a2, theta2, k, u, eta):
+    """The componentwise ceiling on A_k (cross_axis_error): sin(k phi) times B's error crossed with A1,
+    and the angle's share of a x b's error (|d phi| <= G sin phi, |a1| |a2| ~ 1); theta_k keeps the
+    main bound."""
+    c, n, phi, B, w = _interp_parts(a1, a2, k)
+    none = [[MP.inf, 0] for _ in range(4)]
+    if n == 0:
+        return none
+    e, G = cross_axis_error(a1, a2, n, B, u, eta, INTERP_C)
+    k = to_mp(k)
+    kp = k * phi
+    sk = abs(MP.sin(kp))  # k phi <= pi at 60 digits: an absolute 1e-60 (beside G's, never the whole)
+    _, D = cross_box(a1, a2, u, eta, INTERP_C)
+    dphi = k * MP.sqrt(sum(d * d for d in D)) / (_norm(a1) * _norm(a2))  # G sin phi
+    ak = _interpolate(a1, theta1, a2, theta2, k)[1:]
+    A1 = [abs(to_mp(x)) for x in a1]
+    out = [[MP.inf, 0]]
+    for i in range(3):
+        j, m = (i + 1) % 3, (i + 2) % 3
+        axis = sk * (e[j] * A1[m] + e[m] * A1[j])
+        out.append(_in_range([axis + (A1[i] + abs(w[i])) * dphi, (A1[i] + abs(w[i])) * (1 + kp) + abs(ak[i])], ak[i]))
+    return out
+
+
 def _interp_domain(dtype):
     u = unit_roundoff(dtype)
     return lambda a1, theta1, a2, theta2, k: is_unit(a1, u) and is_unit(a2, u) and 0 <= k <= 1
@@ -600,7 +732,7 @@ register(Formula(
     output=Output("theta_axis", (4,), "axis_angle"),
     oracle=_interpolate,
     tolerance=Tolerance(
-        c=10.0,
+        c=INTERP_C,
         condition=r"theta_k: kappa = (|(1-k) theta_1| + |k theta_2|) / |theta_k|; A_k: absolute, 1 + k phi + "
                   r"|sin(k phi)| / |A_1 x A_2| (the plane of A1, A2 is ill-conditioned near antiparallel)",
         why="theta_k: 1 - k, two products and a sum, 3u of the scale (exact at k = 0 and k = 1). A_k = cos(k "
@@ -617,8 +749,12 @@ register(Formula(
             "x^2/6 + x^4/120 below x^2 = sqrt(u)): weights <= 1 within 6u + u k phi, two products and a sum 3u, "
             "A2'_i = cos phi A1_i + sin phi w_i so |A2'_i| <= |A1_i| + |w_i|: inside the same scale. It is smooth at A1 = A2 (the "
             "rotation form takes its axis from B, undefined there), and written A1 + k s2 (A2' - A1) + m A1 (m the "
-            "weights' sum - 1 as (1 - k)(s1 - 1) + k (s2 - 1)) exactly A1 at k = 0 and for parallel axes",
+            "weights' sum - 1 as (1 - k)(s1 - 1) + k (s2 - 1)) exactly A1 at k = 0 and for parallel axes. "
+            "Ceiling (_interpolate_cap): B's error componentwise, each c_k within c (u T_k + eta), through "
+            "the box of a1 x a2 (cross_axis_error): exact zeros keep the great circle's plane",
         scale=_interpolate_scale,
+        cap=_interpolate_cap,
+        cap_rounding=True,
     ),
     conventions=(AA_CONVENTION, C.ACTIVE_RIGHT_HAND),
     dtype_domain=_interp_domain,
@@ -670,6 +806,34 @@ def _align(a, b):
     return rodrigues(B, S, V)
 
 
+def _align_cap(a, b, u, eta):
+    """The componentwise ceiling (cross_axis_error): R_ij = cos phi d_ij - sin phi eps_ijk B_k + (1 - cos
+    phi) B_i B_j moves with B by sin phi e_k (i != j) and (1 - cos phi) times the smaller of e_i |B_j| +
+    |B_i| e_j + e_i e_j and axis_products_error's bound,
+    and with phi by at most 3 |d phi|, |d phi| <= |dc| / (|a| |b|) = G sin phi for a x b's share; the
+    rest (phi's other roundings, Rodrigues') is the main bound's 2 + |R_ij| under the same c."""
+    n, phi, B = _align_parts(a, b)
+    none = [[[MP.inf, 0] for _ in range(3)] for _ in range(3)]
+    if n == 0:
+        return none
+    e, G = cross_axis_error(a, b, n, B, u, eta, ALIGN_C)
+    c, D = cross_box(a, b, u, eta, ALIGN_C)
+    P = axis_products_error(c, D, B, u)
+    S, V, _ = _sv(phi)
+    R = rodrigues(B, S, V)
+    dphi = 3 * MP.sqrt(sum(d * d for d in D)) / (_norm(a) * _norm(b))  # G sin phi (mpmath's sin near pi is 1e-60 off)
+    out = []
+    for i in range(3):
+        row = []
+        for j in range(3):
+            axis = V * min(e[i] * abs(B[j]) + abs(B[i]) * e[j] + e[i] * e[j], P[i][j])
+            if i != j:
+                axis += n / (_norm(a) * _norm(b)) * e[3 - i - j]  # sin phi, exactly
+            row.append(_in_range([axis + dphi, 2 + abs(R[i][j])], R[i][j]))
+        out.append(row)
+    return out
+
+
 def _align_scale(a, b):
     n, phi, B = _align_parts(a, b)
     S, V, _ = _sv(phi)
@@ -698,7 +862,7 @@ register(Formula(
     output=Output("R", (3, 3), "rotation"),
     oracle=_align,
     tolerance=Tolerance(
-        c=8.0,
+        c=ALIGN_C,
         condition=r"absolute: 2 + |R_{ij}| + (1 - cos phi) min(2 / sin phi, 2 |T| / |a x b|), T_k = |a_i b_j| + "
                   r"|a_j b_i| (the axis a x b / |a x b| is ill-conditioned near antiparallel, normwise by 1/sin phi, "
                   r"componentwise by |T| / |a x b|, which exact zeros keep small: its error is multiplied by "
@@ -712,8 +876,13 @@ register(Formula(
             "impl uses I + [c]_x + [c]_x^2 / (1 + d), c = a^ x b^, d = a^ . b^ (a^, b^ normalised within 2u, c "
             "within 4u, d within 4u, 1 + d >= 1 so the quotient within 7u): a few u per entry, inside the same "
             "bound, and smooth at a = b (the atan2 form's axis is undefined there and its gradient vanishes). "
-            "For d < 0 that form divides by 1 + d ~ 0 (relative error u / (1 + d)) and fails this bound",
+            "For d < 0 that form divides by 1 + d ~ 0 (relative error u / (1 + d)) and fails this bound. "
+            "Ceiling (_align_cap): the axis's share taken componentwise, each c_k within c (u T_k + eta) and "
+            "B = c / |c| over that box (cross_axis_error, axis_products_error), so exact zeros of a x b keep "
+            "the axis where the normwise share allows any",
         scale=_align_scale,
+        cap=_align_cap,
+        cap_rounding=True,
     ),
     conventions=(C.COLUMN_VECTORS, C.ACTIVE_RIGHT_HAND),
     domain=lambda a, b: any(x != 0 for x in a) and any(x != 0 for x in b),

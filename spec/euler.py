@@ -122,6 +122,39 @@ def _to_matrix_scale(angles, seq):
     return [[sum(t[i][j] for t in terms) for j in range(3)] for i in range(3)]
 
 
+TO_MATRIX_C = 13.0
+
+
+def _to_matrix_cap(angles, seq, u, eta):
+    """The product's error with each factor's error bounded by its own range: |R_k hat - R_k| <= D_k =
+    min(c u S_k, 1 + |R_k|) entrywise (0 where R_k's entry is an exact 0; c the formula's, 13, where
+    2u S_k is the direct product's: the first-order sum is then the main bound, and the ceiling binds
+    only where a factor's range does), and |A^ B^ C^ - A B C| <= sum
+    over the nonempty sets of factors taken as D_k (the others as |R_k|) of the products, plus the
+    two products' rounding (gamma_3 of |A^||B^||C^|, 6.01u). Where u |t| nears 1 a factor's first-order
+    share (2u |t| |R'|) outgrows its range; the range of each factor, not of the whole matrix, keeps
+    an entry that the lost angle barely moves known (R_22 of 'XZX' with a = c = 3 moves with b by at
+    most 2 sin^2 3 = 0.04: the tolerance lint found a zero passing the whole range there)."""
+    fs = _factors(angles, seq)
+    S = [_elementary_scale(ax, a) for ax, a in fs]
+    R = [[[abs(x) for x in row] for row in rotation3(ax, a)] for ax, a in fs]
+    D = [[[min(TO_MATRIX_C * u * s, 1 + r) if s != 0 else MP.mpf(0) for s, r in zip(srow, rrow)]
+          for srow, rrow in zip(Sk, Rk)] for Sk, Rk in zip(S, R)]
+    total = [[MP.mpf(0)] * 3 for _ in range(3)]
+    for mask in range(1, 8):
+        f = [D[k] if mask >> k & 1 else R[k] for k in range(3)]
+        t = matmul(matmul(f[0], f[1]), f[2])
+        total = [[x + y for x, y in zip(r1, r2)] for r1, r2 in zip(total, t)]
+    up = [[[r + d for r, d in zip(rr, dr)] for rr, dr in zip(Rk, Dk)] for Rk, Dk in zip(R, D)]
+    rounding = matmul(matmul(up[0], up[1]), up[2])
+    exact = _to_matrix(angles, seq)
+    def pair(t, r, x):  # the smaller ceiling: this one, or the whole entry's range
+        mine, whole = [t + MP.mpf("6.01") * u * r, MP.mpf(0)], range_cap(x)
+        return mine if mine[0] <= whole[0] else whole
+
+    return [[pair(t, r, x) for t, r, x in zip(trow, rrow, xrow)] for trow, rrow, xrow in zip(total, rounding, exact)]
+
+
 def _axis_quat(axis, angle):
     h = to_mp(angle) / 2
     q = [MP.cos(h), MP.mpf(0), MP.mpf(0), MP.mpf(0)]
@@ -372,8 +405,9 @@ TO_MATRIX_WHY = ("impl multiplies chapter 4's three elementary rotations (cos an
                  "sum_k 2u |R_0| .. S_k .. |R_2| (the scale: one factor's S_k at a time; the product S_0 S_1 S_2 "
                  "would multiply the argument shares), and each product's dot products (three terms) gamma_3 ~ "
                  "3u of |A||B|: 6u |R_0||R_1||R_2| more, <= 2u of the scale. c = 13 covers 12u with room for "
-                 "second-order terms, and the few underflowing products (eta / 2 each, weighted by entries <= 1). Capped at the range where u |t| nears 1 "
-                 "(spec.formula.range_cap: a unit answer is off by at most 1 + |exact_i|)")
+                 "second-order terms, and the few underflowing products (eta / 2 each, weighted by entries <= 1). Capped where u |t| nears 1 by "
+                 "each factor's error bounded by its own range (_to_matrix_cap), or the entry's range (spec.formula."
+                 "range_cap: a unit answer is off by at most 1 + |exact_i|)")
 
 register(Formula(
     id="euler.to_matrix",
@@ -386,12 +420,13 @@ register(Formula(
     output=Output("R", (3, 3), "rotation"),
     oracle=_to_matrix,
     tolerance=Tolerance(
-        c=13.0,
+        c=TO_MATRIX_C,
         condition=r"kappa_{ij} = (\sum_k |R_0| .. S_k .. |R_2|)_{ij} / |R_{ij}|, S_k = |R_k| + |angle_k| |R_k'| "
                   r"(chapter 4's elementary scales, one at a time, in the product's order)",
         why=TO_MATRIX_WHY,
         scale=_to_matrix_scale,
-        cap=lambda **ex: range_cap(_to_matrix(**ex)),
+        cap=_to_matrix_cap,
+        cap_rounding=True,
     ),
     conventions=(EULER_CONVENTION, C.COLUMN_VECTORS, C.RADIANS, C.ACTIVE_RIGHT_HAND),
     bad_input=(("seq", SEQ_RULE),),

@@ -55,6 +55,10 @@ class Tolerance:
     # range does what the first-order condition cannot, |computed_i - exact_i| <= absolute_i +
     # c * (u * scale_i + eta * eta_scale_i); the bound is the smaller of the two (None: no ceiling)
     cap: Callable[..., Any] | None = None
+    # the cap is called with the dtype's u and eta as keywords too (``u=``, ``eta=``): a ceiling with
+    # parts of second order in u, or valid only while u times a condition stays small (it returns an
+    # infinite absolute_i where it is not)
+    cap_rounding: bool = False
 
 
 def range_cap(exact):

@@ -248,14 +248,6 @@ def matrix_form(points, u, M=BEZIER_M):
     return [sum((mono[k] * M[k][j] * P[j][i] for k in range(4) for j in range(4)), Z) for i in range(3)]
 
 
-def _cubic_scale(points, u):
-    P = _pts(points)
-    u = abs(to_fraction(u))
-    mono = [u ** 3, u ** 2, u, ONE]
-    return [sum((mono[k] * abs(BEZIER_M[k][j]) * abs(P[j][i]) for k in range(4) for j in range(4)), Z)
-            for i in range(3)]
-
-
 def _casteljau_scale(points, u):
     b = bernstein(u)
     P = _pts(points)
@@ -327,14 +319,18 @@ register(Formula(
     output=Output("P(u)", (3,), "point"),
     oracle=_cubic,
     tolerance=Tolerance(
-        c=11.0,
-        condition=r"kappa_i = \sum_k |u|^k \sum_j |M_{kj}| |p_{j,i}| / |P_i(u)|: the monomial coefficients "
-                  r"c = M p may be up to 8 max|p| while P(u) stays in the control points' hull",
-        why="c_3 = -p0 + 3p1 - 3p2 + p3 and c_2, c_1 (products by 3 and 6, at most three sums): within "
-            "gamma_4 sum_j |M_kj||p_j| each; Horner ((c3 u + c2) u + c1) u + c0: gamma_6 sum_k |c_k| u^k; "
-            "both within 10u of the scale sum_k u^k sum_j |M_kj| |p_j|, c = 11 (FMA only lowers it). "
-            "Underflowed products add eta each (a few), inside c eta",
-        scale=_cubic_scale,
+        c=10.0,
+        condition=r"kappa_i = \sum_j B_j(u) |p_{j,i}| / |P_i(u)| (B_j the Bernstein weights, all >= 0): the "
+                  r"problem's, as for bezier.de_casteljau",
+        why="impl evaluates the same polynomial in the Bernstein form: v = 1 - u (exact for u >= 1/2, else "
+            "within u), the weights v^3, 3u v^2, 3u^2 v, u^3 within 5u each, the products by p_j and three "
+            "sums: within 9u of sum_j B_j(u) |p_j|, c = 10. Underflowed products add eta each (a few), inside "
+            "c eta. The matrix form as written (monomial coefficients c = M p, then Horner) cancels: |c_k| "
+            "reaches 8 max|p| while P(u) stays in the hull, so its error is u times the large points even "
+            "where the answer is made of the small ones (points of 1e64 beside 1e44 at u ~ 1, or a point of "
+            "1e-38 at u = 1 beside points of 1); that is the algorithm's, not the problem's (the tolerance "
+            "lint found the seed's wrong matrix row, and zero, passing the monomial bound there)",
+        scale=_casteljau_scale,
     ),
     conventions=(C.COLUMN_VECTORS, "control points are rows p0..p3 of points; u in [0, 1]"),
     dtype_domain=_coefficients_domain,

@@ -3,6 +3,7 @@ oracle's derivative, the bad inputs of every function (a DomainError naming the 
 rule; NaN under jit; NaN in gives NaN out), the set-valued answers at 0 and pi, and the seed's
 errata."""
 import math
+from fractions import Fraction
 
 import numpy as np
 import pytest
@@ -425,3 +426,47 @@ def test_oracle_is_exact_for_huge_rotation_vectors():
     assert abs(S._rv_to_matrix(rf)[0][0] - want00) < MP.mpf(2) ** -150
     assert abs(S._rv_to_quat(rf)[0] - want_w) < MP.mpf(2) ** -150
     assert abs(float(want00) - 0.4982270473445279) < 1e-15
+
+
+def _align_bounds(a, b, dtype=np.float64):
+    from cgconform.properties.accuracy import component_bounds
+
+    ex = {"a": [Fraction(x) for x in a], "b": [Fraction(x) for x in b]}
+    return np.array([float(x) for x in component_bounds(get("rotation.align"), ex, np.dtype(dtype))]).reshape(3, 3)
+
+
+@pytest.mark.parametrize("a, b", [
+    ([0.001, 0.0, 0.0], [-0.001, -3.5601181736115222e-307, -0.0]),  # a x b = (0, 0, -3.6e-310): subnormal
+    ([0.9999990463256836, 0.9999990463256836, 0.0], [-1.0000028610156733, -0.9999990463256836, -0.0]),
+])
+def test_align_bound_keeps_an_axis_that_exact_zeros_fix(a, b):
+    """Nearly antiparallel directions whose cross product has exact zeros (its products are zeros) keep
+    the axis to rounding: the bound is a few u, where the normwise 1 / sin phi allowed 3e46 and 2e-9 (the
+    tolerance lint found the zero matrix and the mirror passing); impl meets it."""
+    bound = _align_bounds(a, b)
+    assert bound.max() < 1e-14, bound
+    got = I.rotation_align(np.array(a), np.array(b))
+    exact = np.array([[float(x) for x in row] for row in S._align(*([Fraction(x) for x in v] for v in (a, b)))])
+    assert np.all(np.abs(got - exact) <= bound), (got - exact, bound)
+
+
+def test_align_bound_of_an_axis_the_rounding_can_lose():
+    """a x b = (0, -2.7e-307, 2.7e-307) beside an error of 2.5e-16 in its zero x component (the products
+    0.75 * 0.75 may round apart under FMA): the axis may turn towards e_x on the half circle, so R_00 is
+    free, but |B_x B_z| <= 1 / (2 sqrt 2) keeps |R_02| within 0.71 (the mirror, R_02 = -1, fails), and
+    an axis that c^ = 0 would leave undefined frees every entry."""
+    bound = _align_bounds([0.0, 0.75, 0.75], [-3.5601181736115222e-307, -0.75, -0.75])
+    assert bound[0, 0] >= 2 and 0.7 < bound[0, 2] < 0.72 and 0.7 < bound[1, 0] < 0.72, bound
+    lost = _align_bounds([0.0, 1.0, 5e-324], [-0.0, -0.5, -0.0])  # a x b = (2.5e-324, 0, 0) may underflow to 0
+    assert np.all(lost >= 1), lost
+
+
+def test_cross_axis_error_sees_signs_and_zeros():
+    """The box of a x b's rounding: a component whose products are exact zeros cannot move, a sign the
+    error cannot flip stays (B_z = -1 exactly though |dc| / n = 0.68), and a box holding 0 frees all."""
+    u, eta = MP.mpf(2) ** -24, MP.mpf(2) ** -149
+    a1, a2 = [MP.mpf(1.0000006031574138e-11), MP.mpf(1), MP.mpf(0)], [MP.mpf(-1.0000002562127186e-11), MP.mpf(-1), MP.mpf(0)]
+    c = [a1[1] * a2[2] - a1[2] * a2[1], a1[2] * a2[0] - a1[0] * a2[2], a1[0] * a2[1] - a1[1] * a2[0]]
+    n = MP.sqrt(sum(x * x for x in c))
+    e, G = S.cross_axis_error(a1, a2, n, [x / n for x in c], u, eta, 2)
+    assert G > MP.mpf(1) / 4 and max(e) <= 3 * u, (e, G)

@@ -450,3 +450,19 @@ def test_from_quat_gradient_at_the_lock_is_the_lock_branch(seq):
             np.testing.assert_allclose(g[0], want, rtol=0, atol=64 * 2.0 ** -53 * max(1.0, np.abs(want).max()))
             grads[backend] = g[0]
         np.testing.assert_allclose(grads["jax"], grads["torch"], rtol=0, atol=16 * 2.0 ** -53)
+
+
+def test_to_matrix_bound_keeps_entries_a_lost_angle_barely_moves():
+    """'XZX' (3, -6.98e16, 3) in float64: the middle angle's rounding (u |b| = 7.7 rad) moves it
+    anywhere, but R_22 = cos^2 3 - sin^2 3 cos b only by 2 sin^2 3 = 0.04: the bound there is each
+    factor's range, not the entry's (the tolerance lint found the zero matrix passing); impl meets it."""
+    from cgconform.properties.accuracy import component_bounds
+    from cgconform.spec import get
+
+    angles = [3.0, -6.976723334974914e+16, 3.0]
+    ex = {"angles": [Fraction(x) for x in angles], "seq": "XZX"}
+    bound = np.array([float(x) for x in component_bounds(get("euler.to_matrix"), ex, np.dtype(np.float64))]).reshape(3, 3)
+    assert bound[2, 2] < 0.05 and bound[0, 0] > 1, bound
+    exact = np.array([[float(x) for x in row] for row in S._to_matrix(**ex)])
+    got = I.euler_to_matrix(np.array(angles), "XZX")
+    assert np.all(np.abs(got - exact) <= bound), (got - exact, bound)

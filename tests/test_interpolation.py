@@ -247,3 +247,36 @@ def test_full_length_controls_stop_at_the_midpoint():
     a, b = S._controls(k[0], k[1], k[2])[0], S._controls(k[1], k[2], k[3])[1]
     for u in (0.0, 0.25, 0.5, 0.75, 1.0):
         assert abs(_speed(k[1], a, b, k[2], u) - 0.4) < 1e-12, u
+
+
+def _monomial_cubic(points, u):
+    """The seed's matrix form as written (the right matrix): coefficients M p, then Horner."""
+    p0, p1, p2, p3 = points
+    c3 = ((3 * p1 - p0) - 3 * p2) + p3
+    c2 = (3 * p0 - 6 * p1) + 3 * p2
+    c1 = 3 * (p1 - p0)
+    return ((c3 * u + c2) * u + c1) * u + p0
+
+
+@pytest.mark.parametrize("points, u", [
+    ([[1.0, -0.5, 1.0], [-0.0, 0.0, 0.0], [0.5000004768371582, 0.0, 0.0], [0.0, 0.0, 1.1754943508222875e-38]], 1.0),
+    ([[8.950008877440248e-154, 9.694107173257009e-154, -4.656981344229755e-153],
+      [-1.9615942923083377e+56, -1.2159572659769569e+64, 0.0],
+      [0.99999, 9.536638701774791e-07, -1.8925290850030653e-261],
+      [1.9449383158313625e+44, 8.92029807941225e+43, -0.0]], 0.9999999999995453),
+])
+def test_bezier_cubic_bound_is_the_problems_not_the_matrix_forms(points, u):
+    """bezier.cubic's bound is the Bernstein condition (the problem's): impl, in the Bernstein form,
+    meets it where the points differ in size by orders of magnitude; the matrix form as written (its
+    coefficients cancel) does not: it returns 0 for P(1) = p3 = 1.2e-38 e_z (the tolerance lint found
+    zero and the seed's wrong row passing the monomial bound there)."""
+    from cgconform.properties.accuracy import component_bounds
+
+    f = get("bezier.cubic")
+    ex = {"points": [[Fraction(x) for x in row] for row in points], "u": Fraction(u)}
+    bound = np.array([float(x) for x in component_bounds(f, ex, np.dtype(np.float64))])
+    exact = np.array([float(x) for x in S._cubic(**ex)])
+    got = I.bezier_cubic(np.array(points), np.float64(u))
+    assert np.all(np.abs(got - exact) <= bound), (got - exact, bound)
+    mono = _monomial_cubic(np.array(points), np.float64(u))
+    assert np.any(np.abs(mono - exact) > bound), (mono - exact, bound)

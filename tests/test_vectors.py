@@ -495,6 +495,30 @@ def test_the_lint_excuses_only_what_the_inputs_rounding_reaches():
         V.judge(f, t, np.full((3, 3), np.nan), "float64")
 
 
+def test_the_lint_reach_is_measured_on_a_grid_where_the_answer_is_not_linear():
+    """euler.to_quat in float32 at an angle of 7.7e6: a rounding by u moves it by 0.46 rad, by 32 u
+    past 2 pi, so the other sign is within the inputs' rounding; 32 times the first move does not
+    reach it (the lint flagged the test), the grid k = 1 .. 32 does. And a rotation by 5e-324, whose
+    axis lies in entries on the subnormal grid: eta / 2 moves it anywhere, relative moves do not."""
+    from cgconform.crosscheck import lint as L
+
+    f = get("euler.to_quat")
+    t = _a_test("euler.to_quat", "float32", lambda t: abs(V.unnum(t["inputs"]["angles"][0])) > 7e6
+                and V.unnum(t["inputs"]["angles"][2]) == 1)
+    other = [("other sign", [-float(V.unnum(x)) for x in t["expected"]])]
+    first = L.rounding_reach(f, t, "float32", (1,))
+    members = L._members(t)
+    assert not L.within_input_rounding(other[0][1], members, [L.REACH * r for r in first])
+    found, excused = L.lint_test(f, t, "float32", other, lambda: L.input_rounding_reach(f, t, "float32"))
+    assert not found and excused == ["other sign"], (found, excused)
+
+    g = get("axis_angle.from_matrix")
+    t = _a_test("axis_angle.from_matrix", "float64", lambda t: V.unnum(t["inputs"]["R"][0][2]) == -5e-324)
+    identity = [("identity", [0.0, 1.0, 0.0, 0.0])]
+    assert L.lint_test(g, t, "float64", identity, lambda: L.input_rounding_reach(g, t, "float64")) == ([], ["identity"])
+    assert L.rounding_reach(g, t, "float64", range(1, 33))[1:] != [0.0, 0.0, 0.0]
+
+
 def test_the_known_lint_list_is_strict():
     """An ID on crosscheck/lint.py's KNOWN list that lints clean is an error (the list only shrinks),
     and a finding of an ID not on it is one."""
