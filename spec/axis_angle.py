@@ -19,7 +19,8 @@ from fractions import Fraction
 from . import conventions as C
 from . import quaternions as Q
 from .exact import MP, PREC_BITS, to_fraction, to_mp, unit_roundoff, vcross, vcross_products, vdot
-from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, range_cap, register, require_finite
+from .formula import (Arg, Erratum, Example, Formula, Output, Tolerance, range_cap, register, require_finite,
+                      within_range)
 from .planes import is_unit, unit_rule
 
 SEC_AA = "3D Orientation: Axis-angle Representation"
@@ -541,11 +542,6 @@ def cross_terms(a, b):
 INTERP_C, ALIGN_C = 10.0, 8.0  # the formulas' c, also the backward error their ceilings allow a x b
 
 
-def _in_range(pair, exact):
-    """A ceiling pair [absolute, scale], or range_cap's where that is lower (a component in [-1, 1])."""
-    return pair if pair[0] < 1 + abs(exact) else range_cap(exact)
-
-
 def cross_box(a, b, u, eta, backward):
     """(c, D): c = a x b exactly and D_k the reach of its computed component k, backward (u T_k + eta)
     (cross_axis_error)."""
@@ -707,7 +703,7 @@ def _interpolate_cap(a1, theta1, a2, theta2, k, u, eta):
     for i in range(3):
         j, m = (i + 1) % 3, (i + 2) % 3
         axis = sk * (e[j] * A1[m] + e[m] * A1[j])
-        out.append(_in_range([axis + (A1[i] + abs(w[i])) * dphi, (A1[i] + abs(w[i])) * (1 + kp) + abs(ak[i])], ak[i]))
+        out.append(within_range([axis + (A1[i] + abs(w[i])) * dphi, (A1[i] + abs(w[i])) * (1 + kp) + abs(ak[i])], ak[i]))
     return out
 
 
@@ -829,7 +825,7 @@ def _align_cap(a, b, u, eta):
             axis = V * min(e[i] * abs(B[j]) + abs(B[i]) * e[j] + e[i] * e[j], P[i][j])
             if i != j:
                 axis += n / (_norm(a) * _norm(b)) * e[3 - i - j]  # sin phi, exactly
-            row.append(_in_range([axis + dphi, 2 + abs(R[i][j])], R[i][j]))
+            row.append(within_range([axis + dphi, 2 + abs(R[i][j])], R[i][j]))
         out.append(row)
     return out
 

@@ -26,7 +26,8 @@ import math
 
 from . import conventions as C
 from .exact import MP, to_fraction, to_mp, unit_roundoff
-from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, range_cap, register, require_finite
+from .formula import (Arg, Erratum, Example, Formula, Output, Tolerance, range_cap, register, require_finite,
+                      within_range)
 from .planes import unit_rule
 from .quaternions import QUAT_CONVENTION, ROTATION_RULE, _from_matrix_domain, _mul_scale, polar_factor, qmul
 from .transforms import AXES, matmul, rotation3
@@ -148,11 +149,8 @@ def _to_matrix_cap(angles, seq, u, eta):
     up = [[[r + d for r, d in zip(rr, dr)] for rr, dr in zip(Rk, Dk)] for Rk, Dk in zip(R, D)]
     rounding = matmul(matmul(up[0], up[1]), up[2])
     exact = _to_matrix(angles, seq)
-    def pair(t, r, x):  # the smaller ceiling: this one, or the whole entry's range
-        mine, whole = [t + MP.mpf("6.01") * u * r, MP.mpf(0)], range_cap(x)
-        return mine if mine[0] <= whole[0] else whole
-
-    return [[pair(t, r, x) for t, r, x in zip(trow, rrow, xrow)] for trow, rrow, xrow in zip(total, rounding, exact)]
+    return [[within_range([t + MP.mpf("6.01") * u * r, MP.mpf(0)], x) for t, r, x in zip(trow, rrow, xrow)]
+            for trow, rrow, xrow in zip(total, rounding, exact)]
 
 
 def _axis_quat(axis, angle):

@@ -71,6 +71,13 @@ def range_cap(exact):
     return [1 + abs(exact), 1]
 
 
+def within_range(ceiling, exact):
+    """A ceiling [absolute_i, scale_i] for a component in [-1, 1], or range_cap's where that one is
+    lower: no ceiling need allow more than the range."""
+    whole = range_cap(exact)
+    return ceiling if ceiling[0] <= whole[0] else whole
+
+
 @dataclass(frozen=True)
 class Erratum:
     """A place where the seed is wrong, or uses another convention than the spec's."""
