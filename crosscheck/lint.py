@@ -262,15 +262,7 @@ def wrong_answers(formula, test, dtype_name, f32=None, literal_answers=()) -> li
 # IDs whose vectors still hold tests that accept a standard wrong answer, each with what is wrong in
 # its bound (issue 14, item 2). Their findings are printed by the export, not raised; every other ID's
 # are export errors, and an ID listed here that lints clean is one too (take it off the list).
-KNOWN = {
-    "rotation.align": "two tests near antiparallel where a tolerance per component cannot say what is wrong: "
-                      "a half-turn whose axis the rounding of a x b = (1e-234, 0, 0) may turn towards e_y "
-                      "(every entry of the mirrored half-turn is within its own reach, |R_01| and |R_10| up to "
-                      "1 at 45 degrees, though not all at once: R_01 = R_10 for a half-turn); and a float32 pair "
-                      "1e-7 rad from antiparallel, where the box of a x b's rounding (each component apart, "
-                      "each able to cancel to 0) lets the axis reach e_y and R_11 = 1, which the inputs' own "
-                      "rounding does not",
-}
+KNOWN: dict = {}
 
 
 def check_known(problems: list[str], linted: set) -> tuple[list[str], list[str]]:

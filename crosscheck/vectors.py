@@ -29,7 +29,7 @@ from . import lint as L
 from .inputs import InputFileError, read_json, schema_error, validator
 
 SCHEMA_NAME = "cgconform-vectors"
-SCHEMA_VERSION = 1
+SCHEMA_VERSION = 2  # 2: the rules beside the tolerance (RULES)
 DTYPES = ("float64", "float32")
 THRESHOLD = 1e-3  # "near" for the regime flags: within 1e-3 (radians, or relative) of the edge
 
@@ -96,6 +96,14 @@ EQUIVALENCES = {
                  "outer angles, modulo 2 pi, within theirs where outerJudged",
 }
 
+# Rules a test may carry beside its componentwise tolerance, each named by the field that sets it.
+RULES = {
+    "traceTolerance": "the answer is a proper rotation by the exact angle, whatever its axis (rotation.align near "
+                      "antiparallel, where rounding may turn the axis and with it every entry): det(got) > 0 and "
+                      "|got_00 + got_11 + got_22 - trace| <= traceTolerance, decided exactly, beside the "
+                      "componentwise tolerance",
+}
+
 EXPECTS = {
     "raise-or-nan": "bad input: an error, or NaN in every output component; a finite answer is silently wrong",
     "nan": "NaN input: a NaN in the output (the spec propagates NaN; an error is a violation)",
@@ -136,6 +144,8 @@ SCHEMA = {
                 "rotationTolerance": {"type": "number", "minimum": 0},
                 "outerJudged": {"type": "boolean"},
                 "axisNormTolerance": {"type": "number", "minimum": 0},
+                "trace": {"type": "number"},
+                "traceTolerance": {"type": "number", "minimum": 0},
                 "toleranceFTZ": {"$ref": "#/$defs/tolerance"},
                 "argument": {"type": "string"},
             },
@@ -149,6 +159,7 @@ SCHEMA = {
                  "then": {"required": ["rotation", "rotationTolerance", "outerJudged", "tolerance"]}},
                 {"if": {"properties": {"equivalence": {"const": "unit-axis"}}, "required": ["equivalence"]},
                  "then": {"required": ["axisNormTolerance", "tolerance"]}},
+                {"if": {"required": ["traceTolerance"]}, "then": {"required": ["trace", "tolerance"]}},
                 {"if": {"properties": {"equivalence": {"const": "any-of"}}, "required": ["equivalence"]},
                  "then": {"properties": {"expected": {"type": "array", "minItems": 2},
                                          "tolerance": {"type": "array", "minItems": 2}}}},
@@ -717,6 +728,7 @@ def _header(formula, groups, n) -> dict:
     used = sorted({f for g in groups for test in g["tests"] for f in test["flags"]})
     eqs = sorted({test.get("equivalence", "none") for g in groups for test in g["tests"] if test["result"] != "invalid"})
     expects = sorted({test["expect"] for g in groups for test in g["tests"] if test["result"] == "invalid"})
+    rules = sorted({k for g in groups for test in g["tests"] for k in RULES if k in test})
     return {
         "schema": SCHEMA_NAME,
         "schemaVersion": SCHEMA_VERSION,
@@ -745,6 +757,7 @@ def _header(formula, groups, n) -> dict:
         "numberOfTests": n,
         "notes": {k: {"bugType": NOTES[k][0], "description": NOTES[k][1]} for k in used},
         "equivalences": {k: EQUIVALENCES[k] for k in eqs},
+        **({"rules": {k: RULES[k] for k in rules}} if rules else {}),
         "expects": {k: EXPECTS[k] for k in expects},
         "testGroups": groups,
     }
@@ -1027,7 +1040,29 @@ def judge(formula, test, got, dtype_name, flush: bool = False) -> float | None:
             raise Violation(f"| |axis| - 1 | = {e:.3g} > {test['axisNormTolerance']:.3g}", e / test["axisNormTolerance"])
     if best > 1:
         raise Violation(detail, best)
+    if "traceTolerance" in test:
+        best = max(best, _rotation_rule(have, test), key=float)
     return best
+
+
+def _rotation_rule(have: list, test: dict):
+    """RULES["traceTolerance"] on a 3x3 answer (flat): its ratio, or Violation."""
+    from cgconform.properties.law import Measured, Violation
+
+    R = [[Fraction(have[3 * i + j]) for j in range(3)] for i in range(3)]
+    det = (R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) - R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0])
+           + R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]))
+    if det <= 0:
+        raise Violation(f"det = {float(det):.3g}: not a rotation", math.inf, severity="wrong answer")
+    e = abs(R[0][0] + R[1][1] + R[2][2] - Fraction(unnum(test["trace"])))
+    tol = Fraction(test["traceTolerance"])
+    r = _ratio(e, tol)
+    r = min(r, 1.0) if e <= tol else max(r, math.nextafter(1.0, math.inf))
+    m = Measured(r, float(e), float(tol), metric="absolute error of the trace", magnitude=abs(float(unnum(test["trace"]))))
+    if r > 1:
+        raise Violation(f"trace {float(R[0][0] + R[1][1] + R[2][2])!r}, the exact angle's {test['trace']!r}: "
+                        f"|error| {float(e):.3g} > traceTolerance {float(tol):.3g}", m)
+    return m
 
 
 # --- a target against the vectors ------------------------------------------------------------------

@@ -29,7 +29,7 @@ from cgconform.spec.planes import unit_rule
 
 from .accuracy import call as _call, grid as _grid, compare as _compare, norm_mp as _norm2, need as _need  # shared helpers
 from .accuracy import finite_or_out_of_domain as _finite
-from .accuracy import answer_set, component_bounds
+from .accuracy import answer_set, component_bounds, oracle_of
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
                        flat, in_domain, nan_law, rejects_law, skip_if_flushed, spec_bounds)
 from .law import Measured, OutOfDomain, Violation, dtype_of, law
@@ -959,6 +959,24 @@ def _maps(target, c):
     bound = [MAPS_C * u * (sum((abs(to_mp(Rf[i][j])) * abs(ah[j]) for j in range(3)), MP.mpf(0)) + 2)
              + MP.mpf(2) ** -150 for i in range(3)]
     return _compare(Ra, bh, bound, "R a^ vs b^")
+
+
+# The vectors' rule for the same fact (crosscheck/vectors.RULES "trace"): near antiparallel the axis, and
+# with it every entry, may move across the range, but the angle may not, nor may the answer leave the
+# rotations. In the model above (R = Rodrigues(B', phi') + E, |E_ij| <= 10u (|R_ij| + 3) <= 40u + O(u^2),
+# phi' within 6u of phi), tr R = 1 + 2 cos phi' + tr E is within 2 (6u) + 3 (40u) = 132u of 1 + 2 cos phi;
+# c = 136 leaves 4u for |R_ii| over 1 and the file's rounding of the trace. det R > 0 for the same R.
+TRACE_C = 136
+
+
+@answer_set("rotation.align")
+def _align_answers(ex, dtype):
+    """The oracle's rotation, with its trace 1 + 2 cos(angle(a, b)) (to the nearest double) and that
+    trace's tolerance, TRACE_C u: the vectors judge the angle and det > 0 beside the entries."""
+    a, b = ex["a"], ex["b"]
+    cos = to_mp(EX.vdot(a, b)) / (_norm2(a) * _norm2(b))
+    return {"equivalence": "none", "members": [oracle_of(get("rotation.align"), dtype, ex)],
+            "trace": float(1 + 2 * cos), "traceTolerance": TRACE_C * EX.unit_roundoff(dtype)}
 
 
 @law("angle_and_axis", "rotation.align", _align_cases,

@@ -147,6 +147,40 @@ def test_planted_bug_is_caught(tmp_path, bug):
     assert g["status"] == "fail" and set(g["failing"]) & passed_before, g
 
 
+_ROTATION_RULE = """
+import {judge} from './check.mjs';
+import fs from 'fs';
+const d = JSON.parse(fs.readFileSync(process.argv[1]));
+const out = [];
+for (const g of d.testGroups) for (const t of g.tests) {
+  if (t.result === 'invalid' || !t.flags.includes('Antiparallel')) continue;
+  const E = t.expected;
+  for (const [name, W] of [['mirror', [E[1], E[0], E[2]]], ['identity', [[1, 0, 0], [0, 1, 0], [0, 0, 1]]]]) {
+    const bare = {...t};
+    delete bare.trace; delete bare.traceTolerance;
+    try { judge(bare, W); } catch (e) { continue; }
+    let msg = null;
+    try { judge(t, W); } catch (e) { msg = e.message; }
+    out.push([t.tcId, g.dtype, name, msg]);
+  }
+}
+console.log(JSON.stringify(out));
+"""
+
+
+def test_the_rotation_rule_rejects_what_the_componentwise_tolerance_admits():
+    """check.mjs judges the rule "traceTolerance" as vectors.py does: near antiparallel, rotation.align's
+    componentwise tolerance alone admits the mirrored half-turn and the identity; with det > 0 and the
+    trace of the exact angle, neither passes."""
+    p = subprocess.run([_node(), "--input-type=module", "-e", _ROTATION_RULE, str(_vectors() / "rotation.align.json")],
+                       capture_output=True, text=True, timeout=120, cwd=HERE)
+    assert p.returncode == 0, p.stderr
+    found = json.loads(p.stdout)
+    assert {(dt, name) for _, dt, name, _ in found} >= {("float64", "mirror"), ("float32", "identity")}, found
+    for tc, dt, name, msg in found:
+        assert msg and ("not a rotation" if name == "mirror" else "trace") in msg, (tc, dt, name, msg)
+
+
 def test_stale_deviation_is_reported(tmp_path):
     kf = tmp_path / "known.json"
     kf.write_text(json.dumps({"target": "gl-matrix", "deviations": [

@@ -519,16 +519,58 @@ def test_the_lint_reach_is_measured_on_a_grid_where_the_answer_is_not_linear():
     assert L.rounding_reach(g, t, "float64", range(1, 33))[1:] != [0.0, 0.0, 0.0]
 
 
-def test_the_known_lint_list_is_strict():
+def test_the_known_lint_list_is_strict(monkeypatch):
     """An ID on crosscheck/lint.py's KNOWN list that lints clean is an error (the list only shrinks),
     and a finding of an ID not on it is one."""
     from cgconform.crosscheck import lint as L
 
-    fid = next(iter(L.KNOWN))
-    errors, known = L.check_known([], {fid})
+    monkeypatch.setitem(L.KNOWN, "quat.slerp", "a reason")
+    errors, known = L.check_known([], {"quat.slerp"})
     assert errors and "take it off the list" in errors[0]
     errors, known = L.check_known(["quat.to_matrix tcId 1 (float64): the identity passes its tolerance"], set())
     assert errors and not known
+
+
+def _mirror(E):
+    return [E[1], E[0], E[2]]
+
+
+def _loose_axis_tests(dtype, wrong):
+    """rotation.align's tests near antiparallel (where rounding may turn the axis and every entry with it)
+    whose componentwise tolerance alone, the answer's rotation rule taken away, admits ``wrong``."""
+    f = get("rotation.align")
+    out = []
+    doc = json.loads((VEC / "rotation.align.json").read_text())
+    for g in doc["testGroups"]:
+        for t in g["tests"]:
+            if g["dtype"] == dtype and t["result"] != "invalid" and "Antiparallel" in t["flags"]:
+                bare = {k: v for k, v in t.items() if k not in ("trace", "traceTolerance")}
+                try:
+                    V.judge(f, bare, np.asarray(wrong(np.asarray(t["expected"], dtype=float).tolist()), dtype=dtype), dtype)
+                except AssertionError:
+                    continue
+                out.append((t, bare))
+    return out
+
+
+@pytest.mark.parametrize("dtype,name,wrong", [("float64", "mirror", _mirror), ("float32", "identity",
+                                                                             lambda E: np.eye(3).tolist())])
+def test_a_rotation_whose_axis_rounding_may_turn_keeps_its_angle_and_det(dtype, name, wrong):
+    """The lint's last two findings (issue 14): near antiparallel the componentwise tolerance of
+    rotation.align admits the mirrored half-turn (float64) and the identity (float32); the rule
+    "traceTolerance" (det > 0, the trace of the exact angle) rejects both, and impl meets it."""
+    from cgconform.impl import axis_angle as I
+    from cgconform.properties.law import Violation
+
+    f = get("rotation.align")
+    found = _loose_axis_tests(dtype, wrong)
+    assert found, f"no rotation.align test in {dtype} where the componentwise tolerance alone admits the {name}"
+    for t, _ in found:
+        W = np.asarray(wrong(np.asarray(t["expected"], dtype=float).tolist()), dtype=dtype)
+        with pytest.raises(Violation, match="not a rotation" if name == "mirror" else "trace"):
+            V.judge(f, t, W, dtype)
+        got = I.rotation_align(np.asarray(t["inputs"]["a"], dtype=dtype), np.asarray(t["inputs"]["b"], dtype=dtype))
+        assert V.judge(f, t, np.asarray(got), dtype) <= 1
 
 
 def test_a_zero_for_a_tiny_angle_fails_the_vectors():

@@ -123,6 +123,7 @@ export const OPS = {
 
 // --- numbers and the judge (crosscheck/vectors.py: judge, run_test) ------------------------------
 
+const SCHEMA_VERSION = 2;
 const unnum = (x) => (x === 'NaN' ? NaN : x === 'Infinity' ? Infinity : x === '-Infinity' ? -Infinity : x);
 const nest = (f, v) => (Array.isArray(v) ? v.map((x) => nest(f, x)) : f(v));
 const show = (v) => JSON.stringify(nest((x) => (typeof x === 'number' && !Number.isFinite(x) ? String(x) : x), v));
@@ -157,6 +158,25 @@ function unitError(v) {
   }
   const sm1 = (hi - 1) + lo;  // hi - 1 is exact near 1 (Sterbenz)
   return Math.abs(sm1 / (Math.sqrt(hi + lo) + 1));
+}
+
+// vectors.RULES.traceTolerance on a 3x3 answer (flat): det > 0, and the trace within traceTolerance of the
+// exact angle's. The trace's error is summed in double-double (TwoSum), so only an error within an ulp of the
+// tolerance could be judged otherwise than by vectors.py's Fractions; det's sign has a margin of about 1.
+function rotationRule(have, test) {
+  const [a, b, c, d, e, f, g, h, i] = have;
+  const det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g);
+  if (!(det > 0)) throw new Violation(`det = ${det.toPrecision(3)}: not a rotation`, Infinity);
+  let hi = 0, lo = 0;
+  for (const x of [a, e, i, -unnum(test.trace)]) {
+    const s = hi + x, bb = s - hi;
+    lo += (hi - (s - bb)) + (x - bb);
+    hi = s;
+  }
+  const err = Math.abs(hi + lo), r = err / test.traceTolerance;
+  if (err > test.traceTolerance)
+    throw new Violation(`trace ${a + e + i}, the exact angle's ${test.trace}: |error| ${err.toPrecision(3)} > traceTolerance ${test.traceTolerance}`, r);
+  return r;
 }
 
 // a valid or acceptable test: null (exact output, equal) or the worst ratio; throws Violation above 1
@@ -202,6 +222,7 @@ export function judge(test, got, exact = test.tolerance === undefined) {
     if (e > test.axisNormTolerance) throw new Violation(`| |axis| - 1 | = ${e.toPrecision(3)} > ${test.axisNormTolerance}`, e / test.axisNormTolerance);
   }
   if (best > 1) throw new Violation(detail, best);
+  if (test.traceTolerance !== undefined) best = Math.max(best, rotationRule(have, test));
   return best;
 }
 
@@ -301,6 +322,8 @@ async function main() {
   for (const f of files) {
     const doc = readJson(path.join(args.vectors, f), 'vectors file');
     if (doc.schema !== 'cgconform-vectors') continue;
+    // version 2 added the rules beside the tolerance (traceTolerance): a file of another version may mean otherwise
+    if (doc.schemaVersion !== SCHEMA_VERSION) usage(`${f}: schemaVersion ${doc.schemaVersion}: this check reads version ${SCHEMA_VERSION} only`);
     if (args.ids.length && !args.ids.includes(doc.specId)) continue;
     const fn = ops[doc.specId];
     for (const g of doc.testGroups) {
