@@ -275,22 +275,6 @@ def _u_domain(points, u):
     return 0 <= to_fraction(u) <= 1
 
 
-def _coefficients_domain(dtype):
-    """u in [0, 1], and the intermediates the matrix form forms, sum_j |M_kj| |p_j| (the monomial
-    coefficients c = M p), representable: where they overflow, the matrix form has no float answer
-    (use bezier.de_casteljau, whose intermediates are convex combinations)."""
-    fmax = fmt(dtype)[2]
-
-    def dom(points, u):
-        if not _u_domain(points, u):
-            return False
-        P = _pts(points)
-        return all(sum((abs(BEZIER_M[k][j]) * abs(P[j][i]) for j in range(4)), Z) <= fmax
-                   for k in range(4) for i in range(3))
-
-    return dom
-
-
 def _differences_domain(dtype):
     """u in [0, 1], and the differences 3 |p_{j+1} - p_j| representable."""
     fmax = fmt(dtype)[2]
@@ -333,7 +317,7 @@ register(Formula(
         scale=_casteljau_scale,
     ),
     conventions=(C.COLUMN_VECTORS, "control points are rows p0..p3 of points; u in [0, 1]"),
-    dtype_domain=_coefficients_domain,
+    domain=_u_domain,
     bad_input=(("u", U_RULE),),
     errata=(Erratum(
         key="seed-bezier-matrix-row3",

@@ -280,3 +280,25 @@ def test_bezier_cubic_bound_is_the_problems_not_the_matrix_forms(points, u):
     assert np.all(np.abs(got - exact) <= bound), (got - exact, bound)
     mono = _monomial_cubic(np.array(points), np.float64(u))
     assert np.any(np.abs(mono - exact) > bound), (mono - exact, bound)
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_bezier_cubic_answers_where_the_monomial_coefficients_overflow(dtype):
+    """bezier.cubic's domain is the curve's own (u in [0, 1]), as bezier.de_casteljau's: points near the
+    largest float, whose monomial coefficients M p overflow (|c_3| up to 8 max|p|), are in it, and impl
+    (the Bernstein form) answers there within the bound; the matrix form as written gives inf or nan."""
+    from cgconform.properties.accuracy import component_bounds, in_domain
+
+    big = float(np.finfo(dtype).max) / 2
+    points = [[big, -big, big], [-big, big, 0.0], [big, -big, 1.0], [-big, big, -big]]
+    f = get("bezier.cubic")
+    for u in (0.25, 0.5, 0.875):
+        P, U = np.array(points, dtype=dtype), dtype(u)
+        ex = {"points": [[Fraction(float(x)) for x in row] for row in P], "u": Fraction(float(U))}
+        assert in_domain(f, ex, np.dtype(dtype))
+        bound = np.array([float(x) for x in component_bounds(f, ex, np.dtype(dtype))])
+        exact = np.array([float(x) for x in S._cubic(**ex)])
+        got = np.asarray(I.bezier_cubic(P, U), dtype=np.float64)
+        assert np.all(np.abs(got - exact) <= bound), (u, got - exact, bound)
+        with np.errstate(over="ignore", invalid="ignore"):
+            assert not np.all(np.isfinite(_monomial_cubic(P, U))), u
