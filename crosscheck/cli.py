@@ -78,7 +78,7 @@ def cmd_spec_show(args) -> int:
             out += [f"    [{e.key}]", _wrap(f"seed says: {e.seed_says}", "      "),
                     _wrap(f"right: {e.correct}", "      "), _wrap(f"why: {e.why}", "      ")]
             if e.literal:
-                out.append(f"      the seed's version, planted: tests/planted ({e.literal})")
+                out.append(f"      the seed's version, planted: cgconform.properties.planted ({e.literal})")
     if f.notes:
         out += ["  notes:", _wrap(f.notes)]
     impl = IMPLS.get(f.id)
@@ -99,7 +99,9 @@ def cmd_spec_coverage(args) -> int:
         if not args.quiet:
             _err(f"[{i + 1:3}/{n}] planted bug {name}")
 
-    rows = coverage(ids, run_planted=not args.declared, progress=progress)
+    not_run: dict = {}
+    rows = coverage(ids, run_planted=not args.declared, progress=progress, not_run=not_run)
+    lone = uncaught_laws(rows) if not args.declared else []
     if args.json:
         print(json.dumps(rows, indent=1))
     else:
@@ -108,12 +110,18 @@ def cmd_spec_coverage(args) -> int:
             print(f"{r['id']:28} {'yes' if r['impl'] else 'NO':5} {len(r['properties']):4} "
                   f"{len(r['planted']):14}  {', '.join(r['errata'])}")
         missing = [r["id"] for r in rows if not (r["impl"] and r["properties"] and r["planted"])]
-        lone = uncaught_laws(rows) if not args.declared else []
         if missing:
             print("\nincomplete (no impl, no law or no caught planted bug): " + ", ".join(missing))
         if lone:
             print("\nlaws no planted bug was shown to catch: " + ", ".join(lone))
-    bad = any(not (r["impl"] and r["properties"] and r["planted"]) for r in rows)
+        if not_run:
+            print(f"\nplanted bugs not run, so their laws are not shown to fail ({len(not_run)}): "
+                  + "; ".join(sorted({why.split(" (")[0] for why in not_run.values()})) + ": "
+                  + ", ".join(sorted(not_run)))
+    # every law must be shown to fail: over the whole suite, a law no planted bug caught is a gap
+    # (with --id, a law of several IDs may be caught by another ID's bug, which is not run)
+    bad = any(not (r["impl"] and r["properties"] and r["planted"]) for r in rows) or bool(not_run) or (
+        bool(lone) and ids is None)
     return EXIT_VIOLATION if bad else EXIT_OK
 
 
@@ -143,9 +151,9 @@ def _describe_all(names):
 
 
 def cmd_targets(args) -> int:
-    from .targets import builtin_names
+    from .targets import target_names
 
-    rows = _describe_all(builtin_names())
+    rows = _describe_all(target_names())
     # each API variant (name[variant], Target.variants) is a target of its own: described by its
     # own process too, listed after its base
     variants = [f"{r['name']}[{v}]" for r in rows if r["status"] == "available" for v in r.get("variants", {})]
@@ -181,9 +189,9 @@ def cmd_run(args) -> int:
 
     from .check import check_with_variants
     from .report import summary_markdown, summary_table
-    from .targets import builtin_names
+    from .targets import target_names
 
-    names = args.target or builtin_names()
+    names = args.target or target_names()
     if args.backend:  # impl on these backends (and the --target ones)
         names = (args.target or []) + [f"impl-{b}" for b in args.backend]
     laws = [l for l in all_laws() if not args.id or any(i in args.id for i in l.ids)]
@@ -325,10 +333,10 @@ def cmd_check(args) -> int:
 
 def _names_known(cmd, names) -> bool:
     """False, after saying so, when a name is no target's: a usage error, before anything runs."""
-    from .targets import UnknownTarget, builtin_names, make_target
+    from .targets import UnknownTarget, make_target, target_names
 
     for name in names:
-        if name in builtin_names():
+        if name in target_names():
             continue  # known; whether it loads is the worker's to report (in its own process)
         try:
             make_target(name)
@@ -378,8 +386,11 @@ def cmd_replay(args) -> int:
 # --- vectors, record, diff -------------------------------------------------------------------------
 
 def default_vectors_dir() -> Path:
-    """vectors/ of the checkout cgconform runs from (the committed conformance vectors)."""
-    return Path(__file__).resolve().parents[1] / "vectors"
+    """The committed conformance vectors, package data of cgconform (cgconform.vectors: the checkout's
+    vectors/ in an editable install, site-packages/cgconform/vectors in a wheel's)."""
+    from importlib.resources import files
+
+    return Path(str(files("cgconform.vectors")))
 
 
 def _docs(args, every_id=True):
@@ -669,7 +680,7 @@ def parser() -> argparse.ArgumentParser:
     vp = sub.add_parser("vectors", help="the conformance vectors: export them, check a target against them")
     vsub = vp.add_subparsers(dest="vcmd", required=True)
     ve = vsub.add_parser("export", help="write vectors/<ID>.json for every spec ID (and schema.json)")
-    ve.add_argument("--out", help="folder (default: the checkout's vectors/)")
+    ve.add_argument("--out", help="folder (default: the package's vectors, the checkout's vectors/ in a checkout)")
     ve.add_argument("--id", action="append", help="only this ID (repeatable)")
     ve.add_argument("--memo", help="a folder where the exact part of every test (expected values, tolerances, "
                                    "flags: mpmath's, the same on every machine) is kept for the next export, "
@@ -679,7 +690,7 @@ def parser() -> argparse.ArgumentParser:
     vc = vsub.add_parser("check", help="check targets against the vectors (exit codes and JSON as `check`)",
                          epilog=GATE_EXITS, formatter_class=argparse.RawDescriptionHelpFormatter)
     vc.add_argument("--target", action="append", required=True, help="as for `check` (repeatable)")
-    vc.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
+    vc.add_argument("--vectors", help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
     vc.add_argument("--id", action="append", help="only this ID (repeatable)")
     vc.add_argument("--tc", action="append", type=int, help="only this tcId (repeatable; with --id)")
     vc.add_argument("--dtype", action="append", choices=["float32", "float64"])
@@ -694,7 +705,7 @@ def parser() -> argparse.ArgumentParser:
                                            "(how much room each tolerance leaves it)")
     vt.add_argument("--record", help="a record written by `cgconform record`")
     vt.add_argument("--target", help="record this target now (as `cgconform record`)")
-    vt.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
+    vt.add_argument("--vectors", help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
     vt.add_argument("--id", action="append", help="only this ID (repeatable; with --target)")
     vt.add_argument("--timeout", type=float, default=None, help="as for `vectors check`")
     vt.add_argument("--json", help="write the rows to this file")
@@ -706,7 +717,7 @@ def parser() -> argparse.ArgumentParser:
                                "found, or an input file is malformed (nothing is written)")
     rc.add_argument("--target", required=True)
     rc.add_argument("--out", required=True)
-    rc.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
+    rc.add_argument("--vectors", help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
     rc.add_argument("--id", action="append", help="only this ID (repeatable)")
     rc.add_argument("--timeout", type=float, default=None, help="seconds per test group (as for `vectors check`)")
     rc.set_defaults(fn=cmd_record)
@@ -715,7 +726,7 @@ def parser() -> argparse.ArgumentParser:
                                "is malformed or holds no judged test, or no vectors were found")
     df.add_argument("record")
     df.add_argument("--target", required=True)
-    df.add_argument("--vectors", help="folder of vectors (default: the checkout's vectors/)")
+    df.add_argument("--vectors", help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
     df.add_argument("--id", action="append", help="only this ID (default: the record's)")
     df.add_argument("--factor", type=float, default=10.0,
                     help="an error (in units of the tolerance, at least 0.01) grown by more than this is a regression")

@@ -1,70 +1,47 @@
 """Which spec IDs have an impl, which laws check them, and which planted bugs those laws catch.
 
-Planted bugs live under the repository's tests/planted (never installed): they are found beside
-the source tree, and each one is run live against the laws it names."""
+The planted bugs are the suite's self-check and ship with it (cgconform.properties.planted); each
+one is run live against the laws it names."""
 from __future__ import annotations
 
-import importlib.util
-import sys
-from pathlib import Path
-
 from cgconform.impl import IMPLS
-from cgconform.properties import all_laws, get_law, run_law
+from cgconform.properties import all_laws, get_law, planted, run_law
 from cgconform.spec import all_formulas
 
-_PLANTED_MODULE = "cgconform_planted"
 
-
-def planted_dir() -> Path | None:
-    import cgconform.spec as spec
-
-    d = Path(spec.__file__).resolve().parent.parent / "tests" / "planted"
-    return d if (d / "__init__.py").exists() else None
-
-
-def load_planted():
-    """The planted-bug package from the source tree, or None when not available (a wheel)."""
-    if _PLANTED_MODULE in sys.modules:
-        return sys.modules[_PLANTED_MODULE]
-    d = planted_dir()
-    if d is None:
-        return None
-    spec = importlib.util.spec_from_file_location(_PLANTED_MODULE, d / "__init__.py",
-                                                  submodule_search_locations=[str(d)])
-    mod = importlib.util.module_from_spec(spec)
-    sys.modules[_PLANTED_MODULE] = mod
-    spec.loader.exec_module(mod)
-    return mod
-
-
-def planted_checks(ids=None, profile="default", progress=None):
+def planted_checks(ids=None, profile="default", progress=None, not_run=None):
     """Run every planted bug (of ``ids``, or all) against the laws it names; yields
-    (planted, law name, dtype, caught: bool, LawResult)."""
-    mod = load_planted()
-    if mod is None:
-        return
-    bugs = [p for p in mod.all_planted() if ids is None or p.id in ids]
+    (planted, law name, dtype, caught: bool, LawResult). A bug whose backend is not installed (the
+    gradient bugs need torch) is not run: it is added to ``not_run`` (a dict name -> why), if given."""
+    bugs = [p for p in planted.all_planted() if ids is None or p.id in ids]
     for i, p in enumerate(bugs):
         if progress:
             progress(i, len(bugs), p.name)
+        try:
+            target = planted.planted_target(p)
+        except ImportError as e:
+            if not_run is not None:
+                not_run[p.name] = f"{p.backend} is not installed ({e})"
+            continue
         for name in p.catches:
             for dtype in p.dtypes:
-                r = run_law(get_law(name), mod.planted_target(p), dtype, profile, shrink=False)
+                # a fresh target per run, as ever (a bug may keep state); the first is the one built above
+                r = run_law(get_law(name), target or planted.planted_target(p), dtype, profile, shrink=False)
+                target = None
                 yield p, name, dtype, r.status == "fail", r
 
 
-def coverage(ids=None, run_planted=True, profile="default", progress=None) -> list[dict]:
+def coverage(ids=None, run_planted=True, profile="default", progress=None, not_run=None) -> list[dict]:
     laws = all_laws()
     formulas = [f for f in all_formulas() if ids is None or f.id in ids]
     caught: dict[str, dict[str, set]] = {f.id: {} for f in formulas}  # id -> planted -> laws
     declared: dict[str, set] = {f.id: set() for f in formulas}
     if run_planted:
-        for p, law_name, dtype, ok, _ in planted_checks({f.id for f in formulas}, profile, progress):
+        for p, law_name, dtype, ok, _ in planted_checks({f.id for f in formulas}, profile, progress, not_run):
             if ok:
                 caught[p.id].setdefault(p.name, set()).add(law_name)
     else:
-        mod = load_planted()
-        for p in (mod.all_planted() if mod else []):
+        for p in planted.all_planted():
             if p.id in declared:
                 declared[p.id].add(p.name)
     rows = []
@@ -79,9 +56,7 @@ def coverage(ids=None, run_planted=True, profile="default", progress=None) -> li
             "planted": sorted(caught[f.id]) if run_planted else sorted(declared[f.id]),
             "planted_caught_by": {k: sorted(v) for k, v in sorted(caught[f.id].items())},
             "errata": [e.key for e in f.errata],
-            "vectors": [],  # conformance vectors: a later issue
-            "targets": [],  # crosscheck targets: a later issue
-            "planted_checked": run_planted and load_planted() is not None,
+            "planted_checked": run_planted,
         }
         rows.append(row)
     return rows

@@ -1,5 +1,6 @@
 """Finding targets by name: impl on a backend (`impl-numpy`, `impl-jax`, `impl-torch`), a built-in
-adapter for another library (crosscheck/adapters), or a user's own by import path
+adapter for another library (crosscheck/adapters), an adapter another package registers (entry-point
+group `cgconform.targets`: `name = "module:Adapter"`), or a user's own by import path
 (`mypkg.module:Adapter`: a Target subclass, an instance, or a function returning one)."""
 from __future__ import annotations
 
@@ -28,6 +29,22 @@ ADAPTERS: dict[str, str] = {
     "numpy-quaternion": _A + "numpy_quaternion:NumpyQuaternion",
     "spatialmath": _A + "spatialmath_:Spatialmath",
 }
+
+
+ENTRY_POINTS = "cgconform.targets"  # a package's adapters: [project.entry-points."cgconform.targets"]
+
+
+def registered() -> dict[str, str]:
+    """The adapters installed packages register under ENTRY_POINTS, name -> "module:attribute"; a
+    name the built-in targets have stays the built-in's."""
+    own = set(builtin_names())
+    return {e.name: e.value for e in sorted(importlib.metadata.entry_points(group=ENTRY_POINTS), key=lambda e: e.name)
+            if e.name not in own}
+
+
+def target_names() -> list[str]:
+    """Every target known by name: the built-in ones, then the registered ones."""
+    return builtin_names() + sorted(registered())
 
 
 class UnknownTarget(KeyError):
@@ -150,10 +167,12 @@ def make_target(name: str) -> Target:
             return ImplTarget(name[5:])
         except ImportError as e:
             raise unavailable(e, name[5:]) from e
-    spec = ADAPTERS.get(name)
+    spec = ADAPTERS.get(name) or (registered().get(name) if ":" not in name else None)
     if spec is None and ":" not in name:
+        extra = sorted(registered())
         raise UnknownTarget(f"unknown target {name!r}; built in: {', '.join(builtin_names())}; "
-                            "or give your own as module.path:Adapter")
+                            + (f"registered ({ENTRY_POINTS}): {', '.join(extra)}; " if extra else "")
+                            + "or give your own as module.path:Adapter")
     module, _, attr = (spec or name).partition(":")
     try:
         mod = importlib.import_module(module)
@@ -176,6 +195,6 @@ def make_target(name: str) -> Target:
     if not isinstance(target, Target):
         raise UnknownTarget(f"{name!r} is not a cgconform Target (got {type(target).__name__}); "
                             "subclass cgconform.properties.Target")
-    if spec is None and not getattr(target, "name", None):
-        target.name = name
+    if not getattr(target, "name", None) or (spec is not None and name not in ADAPTERS):
+        target.name = name  # a registered adapter is called by the name it is registered under
     return target

@@ -497,20 +497,9 @@ def _bad_flags(formula, case, argument, rule) -> list:
 
 
 def _literals(formula):
-    """The seed's literal versions of this ID (the errata's planted bugs, tests/planted in the
-    checkout): (erratum key, target)."""
-    root = Path(__file__).resolve().parents[1]
-    if not (root / "tests" / "planted").is_dir():
-        raise RuntimeError("vectors export runs in a checkout of cgconform: it needs tests/planted (the seed's "
-                           "literal versions, which flag the Erratum cases)")
-    added = str(root) not in sys.path
-    if added:
-        sys.path.insert(0, str(root))
-    try:
-        from tests.planted import all_planted, planted_target
-    finally:
-        if added:
-            sys.path.remove(str(root))
+    """The seed's literal versions of this ID (the errata's planted bugs, cgconform.properties.planted):
+    (erratum key, target)."""
+    from cgconform.properties.planted import all_planted, planted_target
 
     # an erratum's literal version may break another ID than the erratum's own (the seed's mirror,
     # taken as the reflection it is presented as, breaks plane.reflect): it flags that ID's cases

@@ -86,7 +86,7 @@ class Erratum:
     seed_says: str
     correct: str
     why: str
-    literal: str = ""  # name of the planted bug (tests/planted) that transcribes the seed literally
+    literal: str = ""  # name of the planted bug (properties/planted) that transcribes the seed literally
 
 
 @dataclass(frozen=True)

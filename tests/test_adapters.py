@@ -85,7 +85,7 @@ def test_gradient_law_skips_a_target_whose_values_are_wrong():
     from cgconform import impl as I
     from cgconform.properties import get_law, run_law
 
-    from .planted import Planted, planted_target
+    from cgconform.properties.planted import Planted, planted_target
 
     def off_by_one(r):
         return I.IMPLS["rotvec.to_matrix"](r=r) + 1

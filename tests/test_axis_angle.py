@@ -398,7 +398,7 @@ def test_either_sign_is_accepted_at_w_zero(fid):
     """At w = 0 the accuracy law accepts either representative: the other sign passes on the reviewer's
     cases (i, [0, -0.6, 0.8, 0], [-0, 0, 0, -1]) and on the law's own cases."""
     from cgconform.properties import get_law, run_law
-    from tests.planted import Planted, planted_target
+    from cgconform.properties.planted import Planted, planted_target
 
     p = Planted("negated_at_w0", fid, _negated_at_w0(fid), (), "the other sign at w = 0")
     t = planted_target(p)

@@ -1,5 +1,6 @@
 """The command line, as a user runs it."""
 import json
+import os
 import subprocess
 import sys
 
@@ -53,7 +54,7 @@ def test_replay_of_a_failure_exits_1():
     sys.path.insert(0, ".")
     from cgconform.properties import get_law, run_law
 
-    from .planted import all_planted, planted_target
+    from cgconform.properties.planted import all_planted, planted_target
 
     p = next(p for p in all_planted() if p.name == "midpoint_seed_literal")
     r = run_law(get_law("affine.midpoint:accuracy"), planted_target(p), "float64", "quick")
@@ -95,3 +96,41 @@ def test_bench_reports_ratios_for_every_conversion(tmp_path):
             "euler.from_matrix ZXZ"} <= labels
     assert all(x["ratios"]["numpy"] > 0 and x["seconds"]["scipy"] > 0 for x in rows)
     assert "| operation |" in r.stdout
+
+
+def _registering_package(tmp_path):
+    """An installed package (its dist-info on the path) that registers an adapter under the entry-point
+    group cgconform.targets: impl on numpy, as a library's own adapter would wrap the library."""
+    (tmp_path / "mylib_cg.py").write_text(
+        "from cgconform.properties import ImplTarget\n\n\n"
+        "class Adapter(ImplTarget):\n"
+        "    def __init__(self):\n"
+        "        super().__init__('numpy')\n")
+    dist = tmp_path / "mylib_cg-1.0.dist-info"
+    dist.mkdir()
+    (dist / "METADATA").write_text("Metadata-Version: 2.1\nName: mylib-cg\nVersion: 1.0\n")
+    (dist / "entry_points.txt").write_text("[cgconform.targets]\nmylib = mylib_cg:Adapter\nscipy = mylib_cg:Adapter\n")
+    return tmp_path
+
+
+def test_a_registered_adapter_is_a_target_by_its_name(tmp_path, monkeypatch):
+    """Third-party adapters register through the entry-point group cgconform.targets: listed by
+    `cgconform targets` beside the built-in ones (a built-in name stays the built-in's), made by name,
+    and checked by `cgconform check --target NAME` under that name."""
+    from cgconform.crosscheck import targets as T
+
+    where = _registering_package(tmp_path)
+    monkeypatch.syspath_prepend(str(where))
+    assert T.registered() == {"mylib": "mylib_cg:Adapter"}
+    assert T.target_names() == T.builtin_names() + ["mylib"]
+    assert T.make_target("mylib").name == "mylib"
+    assert T.make_target("scipy").name == "scipy"
+    with pytest.raises(T.UnknownTarget, match="registered .cgconform.targets.: mylib"):
+        T.make_target("mylbi")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(where), os.environ.get("PYTHONPATH", "")])}
+    out = tmp_path / "c.json"
+    p = subprocess.run([sys.executable, "-m", "cgconform.crosscheck.cli", "check", "--target", "mylib", "--profile",
+                        "quick", "--id", "euclid.cross", "--json", str(out)], capture_output=True, text=True, env=env)
+    assert p.returncode == 0, p.stdout + p.stderr
+    (t,) = json.loads(out.read_text())["targets"]
+    assert t["name"] == "mylib" and t["results"], t

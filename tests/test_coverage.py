@@ -8,7 +8,7 @@ from cgconform.impl import IMPLS
 from cgconform.properties import all_laws
 from cgconform.spec import all_formulas
 
-from .planted import all_planted
+from cgconform.properties.planted import all_planted
 
 
 def test_every_id_has_impl_law_and_planted_bug():
@@ -68,3 +68,23 @@ def test_coverage_command_json():
     assert "euclid.cross:right_handed" in row["properties"]
     assert "cross_reversed" in row["planted"]
     assert "euclid.cross:right_handed" in row["planted_caught_by"]["cross_reversed"]
+
+
+def test_coverage_without_a_planted_bugs_backend_is_incomplete(monkeypatch, capsys):
+    """A planted bug whose backend is not installed (the gradient bugs run on torch) is not run, said
+    so, and the self-check is incomplete (exit 1), not passed and not a crash."""
+    from cgconform.crosscheck import cli
+    from cgconform.properties import planted
+
+    real = planted.planted_target
+
+    def no_torch(p):
+        if p.backend == "torch":
+            raise ImportError("No module named 'torch'")
+        return real(p)
+
+    monkeypatch.setattr(planted, "planted_target", no_torch)
+    fid = next(p.id for p in planted.all_planted() if p.backend == "torch")
+    assert cli.main(["spec", "coverage", "--quiet", "--id", fid]) == 1
+    out = capsys.readouterr().out
+    assert "planted bugs not run" in out and "torch is not installed" in out

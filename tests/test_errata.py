@@ -6,7 +6,7 @@ import pytest
 from cgconform.spec import all_formulas
 from cgconform.spec.exact import vcross, vdot
 
-from .planted import all_planted
+from cgconform.properties.planted import all_planted
 
 ERRATA = [(f, e) for f in all_formulas() for e in f.errata]
 

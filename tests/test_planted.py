@@ -10,7 +10,7 @@ from cgconform.properties.runner import case_from_json
 from cgconform.spec import exact as X
 
 from .conftest import PROFILE
-from .planted import all_planted, planted_target
+from cgconform.properties.planted import all_planted, planted_target
 
 CASES = [(p, law, dtype) for p in all_planted() for law in p.catches for dtype in p.dtypes]
 

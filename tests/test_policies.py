@@ -1,7 +1,7 @@
 """The policy laws (properties/policies.py): a target that declares it normalises a non-unit quaternion
 (q / |q|) or projects a non-orthogonal matrix (its orthogonal polar factor) is judged against the oracle
 at that projection. A correct normaliser and a correct projector pass; a wrong projection fails (the
-planted bugs of tests/planted/policies.py, run by test_planted too); a target that declares nothing is
+planted bugs of properties/planted/policies.py, run by test_planted too); a target that declares nothing is
 skipped, never passed."""
 from fractions import Fraction
 
@@ -15,8 +15,8 @@ from cgconform.properties.target import ImplTarget, OverrideTarget
 from cgconform.spec import exact as X
 
 from .conftest import PROFILE
-from .planted import planted_target
-from .planted.policies import PLANTED
+from cgconform.properties.planted import planted_target
+from cgconform.properties.planted.policies import PLANTED
 
 IDS = P.QUAT_IDS + P.MATRIX_IDS
 DTYPES = ("float64", "float32")

@@ -19,7 +19,7 @@ from cgconform.properties import ImplTarget, all_laws
 from cgconform.properties.law import SEVERITIES
 from cgconform.spec import all_formulas, get
 
-from .planted import all_planted, planted_target
+from cgconform.properties.planted import all_planted, planted_target
 
 ROOT = Path(__file__).resolve().parents[1]
 VEC = ROOT / "vectors"
@@ -246,7 +246,7 @@ def test_impl_jax_passes_the_vectors_where_it_flushes_subnormals():
 
 
 def test_planted_bugs_that_an_exported_law_catches_fail_the_vectors():
-    """The vectors alone catch every planted bug (tests/planted) caught by a law whose cases they carry
+    """The vectors alone catch every planted bug (properties/planted) caught by a law whose cases they carry
     (accuracy, seed examples, bad input, NaN); 387 of the 483 numpy ones. Five others are caught only by
     laws between IDs or on exact endpoints, which a table of cases cannot express, and the batch law's 91
     only by a batch of one."""

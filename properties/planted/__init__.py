@@ -1,9 +1,10 @@
 """Planted bugs: deliberately wrong variants of spec IDs, each with the laws that must catch it.
 
 A planted bug replaces one operation of the numpy impl target (numpy arrays in and out, as at
-any target's edge). ``tests/test_planted.py`` runs every one against the laws it names and
-requires each to fail; ``cgconform spec coverage`` reports which laws caught which bug, and
-the coverage test requires every ID and every law to have a caught planted bug."""
+any target's edge). They are the suite's self-check and ship with it: ``cgconform spec coverage``
+runs each against the laws it names and reports which caught it (every ID and every law must have
+a caught planted bug), and the vectors export flags as ``Erratum`` the cases where the seed's
+literal versions fail. ``tests/test_planted.py`` requires each to fail the laws it names."""
 from __future__ import annotations
 
 import importlib
