@@ -127,18 +127,6 @@ def cmd_spec_coverage(args) -> int:
 
 # --- run, replay, targets ------------------------------------------------------------------
 
-def _impl_targets(backends):
-    from cgconform.properties import ImplTarget
-
-    targets, skipped = [], []
-    for b in backends:
-        try:
-            targets.append(ImplTarget(b))
-        except ImportError as e:
-            skipped.append((f"impl-{b}", f"{b} is not installed ({e})"))
-    return targets, skipped
-
-
 def _describe_all(names):
     """Each named target described by its own worker process (a library that crashes while it
     loads, or sets global state, cannot touch the others), or skipped with the reason."""
@@ -359,7 +347,7 @@ def _verdict(cmd, reports, what) -> int:
 
 def cmd_replay(args) -> int:
     from cgconform.properties import OutOfDomain, Violation, get_law
-    from cgconform.properties.runner import case_from_json
+    from cgconform.properties.runner import case_from_json, run_once
 
     try:
         law = get_law(args.law)
@@ -369,7 +357,7 @@ def cmd_replay(args) -> int:
         _err(f"cgconform replay: {e}")
         return EXIT_USAGE
     try:
-        r = law.check(target, case)
+        r = run_once(law, target, case)  # as the runner judges each case (the flush check first)
     except OutOfDomain as e:
         print(f"out of the law's domain: {e}")
         return EXIT_OK

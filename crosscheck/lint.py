@@ -246,7 +246,6 @@ def lint_test(formula, test, dtype_name, wrong, reach=None) -> tuple[list[str], 
 def wrong_answers(formula, test, dtype_name, f32=None, literal_answers=()) -> list:
     """The standard set for one test: from its first right answer, plus the float32 answer ``f32``
     (float64 groups) and the errata's literal answers [(erratum key, answer)]."""
-    from .vectors import unnum
 
     if test["result"] == "invalid" or formula.exact_output or test.get("equivalence") == "euler-set":
         return []

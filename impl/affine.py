@@ -7,7 +7,7 @@ from __future__ import annotations
 from cgconform.spec.affine import weight_tolerance
 from cgconform.spec.errors import AffineTypeError, DomainError
 
-from .core import asarrays, implements, is_traced, need_shape, reject, unit_roundoff
+from .core import asarrays, implements, need_shape, reject, unit_roundoff
 
 
 @implements("affine.point_difference")

@@ -291,7 +291,6 @@ def accuracy_law(formula_id: str, strategy, fixed=None, doc=""):
         ex = exact_inputs(formula, case)
         if not in_domain(formula, ex, dtype_of(case)):
             raise OutOfDomain("outside the formula's domain")
-        skip_if_flushed(target, case)
         return measure(formula, case, call_in_domain(target, formula, case), flush=flushes(target))
 
     law("accuracy", formula_id, strategy,

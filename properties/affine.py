@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import strategies as st
 
 from cgconform.spec import get
-from cgconform.spec.affine import KINDS, TYPE_OPS, weight_tolerance
+from cgconform.spec.affine import KINDS, weight_tolerance
 from cgconform.spec import exact as X
 from cgconform.spec.exact import to_fraction, unit_roundoff
 

@@ -31,7 +31,7 @@ from .accuracy import call as _call, grid as _grid, compare as _compare, norm_mp
 from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import answer_set, component_bounds, oracle_of
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
-                       flat, in_domain, nan_law, rejects_law, skip_if_flushed, spec_bounds)
+                       flat, in_domain, nan_law, rejects_law, spec_bounds)
 from .law import Measured, OutOfDomain, Violation, dtype_of, law
 from .quaternions import _bad_axes, _tm_perturbation, not_rotations, not_unit_quaternions, rotation_matrices
 from .quaternions import unit_quaternions as _unit_quaternions
@@ -252,7 +252,6 @@ def _matches_axes(target, c):
      "ways), within both bounds, from_axis_angle's bound propagated through R(q), and the exact gap of the two "
      "formulas at an axis unit only to within rounding")
 def _matches_quaternion(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     axis, angle = c["axis"], c["angle"]
     af, tf = exact_of(axis), exact_of(angle)
@@ -277,7 +276,6 @@ def _matches_quaternion(target, c):
      "propagated bound (|B|^T |R| + |R|^T |B| + |B|^T |B|) plus the exact formula's own gap at an axis unit "
      "only to within rounding")
 def _orthonormal(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     axis, angle = c["axis"], c["angle"]
     af, tf = exact_of(axis), exact_of(angle)
@@ -353,7 +351,6 @@ def _set_accuracy(fid, candidates):
         ex = exact_inputs(f, c)
         if not in_domain(f, ex, dt):
             raise OutOfDomain("outside the formula's domain")
-        skip_if_flushed(target, c)
         got = call_in_domain(target, f, c)
         if not np.all(np.isfinite(got)):
             raise Violation(f"{np.asarray(got).tolist()} is not finite", severity="NaN or inf")
@@ -485,7 +482,6 @@ def _rv_matches_quat(target, c):
      "sqrt 2 |from_matrix's bound|_2 (the exponential map is 1-Lipschitz in the geodesic angle, and |dR|_F <= "
      "sqrt 2 angle), and the exact gap between R and its polar factor")
 def _fm_round_trip(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     ex = exact_inputs(get("rotvec.from_matrix"), c)
     _need("rotvec.from_matrix", dt, **ex)
@@ -529,7 +525,6 @@ examples_law("rotvec.to_quat")
      "bound propagated through R(q), and the exact gap of the two formulas (200-bit rounding only: q(r) is "
      "exactly unit)", fixed=_rv_fixed)
 def _rv_diagram(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     r = c["r"]
     rf = exact_of(r)
@@ -569,7 +564,6 @@ def _log_factor(theta):
      "to_matrix's bound)", fixed=lambda dtype: [c for c in _rv_fixed(dtype)
                                                 if cr.norm(c["r"].astype(np.float64)) <= PI])
 def _rv_round_trip(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     r = c["r"]
     rf = exact_of(r)
@@ -603,7 +597,6 @@ def _q_stretch(theta):
      "the computed q plus 2 (1 + theta/sin(theta/2)) |to_quat's bound|_2 (r's stretch under a perturbation of "
      "q)", fixed=lambda dtype: [c for c in _rv_fixed(dtype) if cr.norm(c["r"].astype(np.float64)) <= PI])
 def _tq_round_trip(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     r = c["r"]
     rf = exact_of(r)
@@ -664,7 +657,6 @@ def _q_set_accuracy(fid):
         ex = exact_inputs(f, c)
         if not in_domain(f, ex, dt):
             raise OutOfDomain("outside the formula's domain")
-        skip_if_flushed(target, c)
         got = np.asarray(call_in_domain(target, f, c))
         if got.dtype != dt:
             raise Violation(f"dtype not preserved: {dt} in, {got.dtype} out")
@@ -742,7 +734,6 @@ def _fq_round_trip(target, c):
      "compared through Rodrigues: |R(a', t') - R(a, t)| within 2 sqrt 2 (|to_axis_angle's bound|_2 + 2 |from_"
      "axis_angle's bound|_2) (the angle of the relative rotation) plus the gap of a non-unit axis")
 def _inverts(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     axis, angle = c["axis"], c["angle"]
     af, tf = exact_of(axis), exact_of(angle)
@@ -951,7 +942,6 @@ MAPS_C = 24
      "R a/|a| = b/|b| (formed exactly from the target's R): within 24u (sum_j |R_ij| |a^_j| + 2) at every "
      "angle (R a^ does not depend on the axis, ill-conditioned near antiparallel)", fixed=_align_fixed)
 def _maps(target, c):
-    skip_if_flushed(target, c)
     Rf, B, ex = _aligned(target, c)
     ah, bh = _unit_mp(ex["a"]), _unit_mp(ex["b"])
     u = MP.mpf(EX.unit_roundoff(dtype_of(c)))
@@ -986,7 +976,6 @@ def _align_answers(ex, dtype):
      "axis vee(R - R^T) is perpendicular to a and b (within sum_i |a^_i| (B_jk + B_kj) / 2, the accuracy "
      "bound: the axis is ill-conditioned near antiparallel)", fixed=_align_fixed)
 def _angle_axis(target, c):
-    skip_if_flushed(target, c)
     Rf, B, ex = _aligned(target, c)
     u = MP.mpf(EX.unit_roundoff(dtype_of(c)))
     sE = sum((10 * u * (abs(to_mp(x)) + 3) for x in flat(Rf)), MP.mpf(0))

@@ -31,7 +31,7 @@ from .accuracy import call as _call, grid as _grid, compare as _compare  # share
 from .accuracy import geodesic as _geodesic, norm_mp as _fro
 from .accuracy import answer_set
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, component_bounds, exact_inputs, exact_of,
-                       examples_law, flat, flushes, nan_law, rejects_law, skip_if_flushed, spec_bounds)
+                       examples_law, flat, flushes, nan_law, rejects_law, spec_bounds)
 from .accuracy import finite_or_out_of_domain as _finite
 from .law import OutOfDomain, Violation, dtype_of, law
 from .quaternions import _tm_perturbation, not_rotations, not_unit_quaternions, rotation_matrices, unit_quaternions
@@ -249,7 +249,6 @@ rejects_law("euler.to_matrix", _bad_seq_cases("angles", lambda dt: cast(dt, [0.1
      "within to_matrix's bound plus the three elementary bounds propagated through the product",
      fixed=_fixed_triples)
 def _elementary_product(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     a, seq = c["angles"], c["seq"]
     M, B = _matrix(target, dt, a, seq)
@@ -405,7 +404,6 @@ def _tq_reversal(target, c):
      "quat.to_matrix's at the computed q, and to_quat's bound propagated through R(q) (the oracles agree "
      "exactly: R(q(angles)) is the product of the three rotations)", fixed=_fixed_triples)
 def _matches_matrix(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     a, seq = c["angles"], c["seq"]
     q, bq = _quat(target, dt, a, seq)
@@ -424,7 +422,6 @@ def _matches_matrix(target, c):
      "|to_quat's bound|_2 + |E|_F (1 + |E|_F) / (2 sqrt 2), E to_matrix's bound (the polar factor of a matrix "
      "within E of a rotation is within |E|_F of it)", fixed=_fixed_triples)
 def _from_matrix_commutes(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     a, seq = c["angles"], c["seq"]
     M, B = _matrix(target, dt, a, seq)
@@ -719,7 +716,6 @@ def _fq_rebuilds(target, c):
      "answer's polar factor and the rotation of q / |q| (at most its |bound|_F plus the exact |R(q) - R(q / "
      "|q|)|_F of the formula at a q unit only to within rounding)", fixed=_fixed_quats)
 def _fq_matches(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     f = get("euler.from_quat")
     ex = exact_inputs(f, c)

@@ -17,7 +17,6 @@ q1 . q2 is within its rounding error of 0 the shorter arc is not decided by the 
 need the branch say so and skip those cases (quat.slerp:accuracy accepts either branch there)."""
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 
 import numpy as np

@@ -7,7 +7,7 @@ law fails. ``OutOfDomain`` drops a case the law does not speak about."""
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np

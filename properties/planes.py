@@ -15,11 +15,10 @@ from hypothesis import strategies as st
 from cgconform.spec import crmath as cr
 from cgconform.spec import exact as EX
 from cgconform.spec import get
-from cgconform.spec.errors import DomainError
 from cgconform.spec.exact import MP, to_fraction, to_mp, unit_roundoff, vcross, vdot, vnorm, vsub
 
 from .accuracy import finite_or_out_of_domain as _finite
-from .accuracy import (accuracy_law, bound_of, call_in_domain, component_bounds, flat, flushes, in_domain, nan_law,
+from .accuracy import (accuracy_law, call_in_domain, flushes, nan_law,
                        rejects_law, skip_if_flushed)
 from .law import OutOfDomain, Violation, dtype_of, law
 from .accuracy import abs_errors as _err, as_mp as _mp, check_errors as _check, exact_of as _fr, spec_bounds as _bound
@@ -189,7 +188,6 @@ nan_law("plane.parametric", _parametric_cases)
 @law("corners", "plane.parametric", lambda dtype: case(A=V(dtype), P=V(dtype), Q=V(dtype)),
      "R(0, 0) = A, R(1, 0) = A + P and R(0, 1) = A + Q, bit for bit (each one correctly rounded sum)")
 def _corners(target, c):
-    skip_if_flushed(target, c)
     A, P, Q = c["A"], c["P"], c["Q"]
     dt = A.dtype
     with np.errstate(all="ignore"):
@@ -208,7 +206,6 @@ def _corners(target, c):
      "residual's bound, plus the parametric bound weighted by |n_i|, plus |uP + vQ| times the "
      "direction error of n (normalize's bound + 2 |cross error| / |P x Q|)")
 def _normal_form(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     A, P, Q, u, v = c["A"], c["P"], c["Q"], c["u"], c["v"]
     Af, Pf, Qf, uf, vf = _fr(A), _fr(P), _fr(Q), _fr(u), _fr(v)
@@ -244,7 +241,6 @@ rejects_law("plane.residual", lambda dtype: case(X=V(dtype), A=V(dtype), n=_non_
 @law("antisymmetric", "plane.residual", lambda dtype: case(X=V(dtype), A=V(dtype), n=U(dtype)),
      "swapping X and A negates the residual: |r(X, A) + r(A, X)| within the sum of their bounds")
 def _antisymmetric(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     X, A, n = c["X"], c["A"], c["n"]
     b1 = _bound("plane.residual", target, dt, X=_fr(X), A=_fr(A), n=_fr(n))[0]
@@ -259,7 +255,6 @@ def _antisymmetric(target, c):
 @law("zero_on_plane", "plane.residual", _on_plane,
      "a point exactly on the plane (X - A exactly orthogonal to n) has residual 0 within the bound")
 def _zero_on_plane(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     b = _bound("plane.residual", target, dt, X=_fr(c["X"]), A=_fr(c["A"]), n=_fr(c["n"]))
     r = call_in_domain(target, get("plane.residual"), c)
@@ -292,7 +287,6 @@ rejects_law("plane.contains", lambda dtype: case(X=V(dtype), A=V(dtype), n=_non_
 @law("on_plane", "plane.contains", _on_plane,
      "points exactly on the plane are contained (their computed residual is rarely exactly 0)")
 def _on_plane_law(target, c):
-    skip_if_flushed(target, c)
     got = call_in_domain(target, get("plane.contains"), c)
     if not bool(np.asarray(got)):
         raise Violation(f"X = {c['X'].tolist()} lies exactly on the plane (A = {c['A'].tolist()}, "
@@ -312,7 +306,6 @@ def _along_normal(dtype, names=("A", "n", "t")):
      "X = A + t n, |t| beyond twice the tolerance (the oracle decides False), is not contained, "
      "at every scale")
 def _off_plane(target, c):
-    skip_if_flushed(target, c)
     A, n, t = c["A"], c["n"], c["t"]
     with np.errstate(all="ignore"):
         X = (A + t * n).astype(A.dtype)
@@ -359,7 +352,6 @@ rejects_law("line.explicit",
 @law("passes_through", "line.explicit", _explicit_cases,
      "both points satisfy y = m x + b: |y_i - (m x_i + b)| <= |x_i| bound_m + bound_b")
 def _passes_through(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     ex = {"P1": _fr(c["P1"]), "P2": _fr(c["P2"])}
     bm, bb = _bound("line.explicit", target, dt, **ex)
@@ -376,7 +368,6 @@ def _passes_through(target, c):
 @law("symmetric", "line.explicit", _explicit_cases,
      "the line through P1, P2 is the line through P2, P1: (m, b) agree within the sum of both bounds")
 def _explicit_symmetric(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     ex = {"P1": _fr(c["P1"]), "P2": _fr(c["P2"])}
     bnd = _bound("line.explicit", target, dt, **ex)
@@ -496,7 +487,6 @@ rejects_law("polygon.convex",
 def _poly_law(name, strategy, want, doc):
     @law(name, "polygon.convex", lambda dtype: strategy(dtype).map(lambda V: {"V": V}), doc)
     def check(target, c):
-        skip_if_flushed(target, c)
         oracle = get("polygon.convex").oracle_for(c["V"].dtype)
         if oracle(_fr(c["V"])) is not want:
             raise OutOfDomain("the rounded vertices changed the answer (or made it either)")
@@ -522,7 +512,6 @@ _poly_law("dent_not_convex", _dents, False, "a convex polygon with one vertex pu
      "convexity does not depend on which vertex comes first or on the orientation: a cyclic shift "
      "and a reversal of the vertices give the same answer (where the spec decides one)")
 def _relabel(target, c):
-    skip_if_flushed(target, c)
     V = c["V"]
     if get("polygon.convex").oracle_for(V.dtype)(_fr(V)) is None:
         raise OutOfDomain("within rounding: the spec accepts either answer")
@@ -555,7 +544,6 @@ def _involution(fid):
          "for |n|^2 = 1 + eps) + the first bound carried through F (|e_i| + 2|n_i| sum_j |n_j||e_j|) "
          "+ the second bound")
     def check(target, c):
-        skip_if_flushed(target, c)
         dt = dtype_of(c)
         v, n = c["v"], c["n"]
         vf, nf = _fr(v), _fr(n)
@@ -578,7 +566,6 @@ def _preserves_length(fid):
          "|F(v)| = |v|: off by at most the bound's 2-norm plus 4 (n.v)^2 |eps| / |v| (|F v|^2 = "
          "|v|^2 + 4 eps (n.v)^2 for |n|^2 = 1 + eps)")
     def check(target, c):
-        skip_if_flushed(target, c)
         dt = dtype_of(c)
         v, n = c["v"], c["n"]
         vf, nf = _fr(v), _fr(n)
@@ -598,7 +585,6 @@ def _on_normal(fid, sign, name, doc):
     """F(s n) = sign (1 + 2 eps) s n exactly (s a power of two): within 2|eps||s n_i| + the bound."""
     @law(name, fid, lambda dtype: case(n=U(dtype), k=st.integers(-20, 20)), doc)
     def check(target, c):
-        skip_if_flushed(target, c)
         n = c["n"]
         dt = n.dtype
         v = cast(dt, n.astype(np.float64) * 2.0 ** c["k"])
@@ -618,7 +604,6 @@ def _on_normal(fid, sign, name, doc):
 def _in_plane_law(fid, sign, name, doc):
     @law(name, fid, lambda dtype: _in_plane(dtype).map(lambda t: {"n": t[0], "v": t[1]}), doc)
     def check(target, c):
-        skip_if_flushed(target, c)
         dt = dtype_of(c)
         vf, nf = _fr(c["v"]), _fr(c["n"])
         B1 = _bound(fid, target, dt, v=vf, n=nf)
@@ -640,7 +625,6 @@ def _det_law(fid, sign, name):
          f"{'2|n|^2 - 1' if sign > 0 else '1 - 2|n|^2'} exactly, within prod(|m_j| + |E_j|) - prod|m_j| "
          "(multilinearity and Hadamard's inequality; m_j the exact columns, |E_j| the bounds' 2-norms)")
     def check(target, c):
-        skip_if_flushed(target, c)
         n = c["n"]
         dt = n.dtype
         nf = _fr(n)
@@ -683,7 +667,6 @@ _det_law("plane.reflect", -1, "det_minus_one")
      "the plane's reflection is the negative of the seed's mirroring (erratum seed-mirror-is-half-turn): "
      "|R(v) + M(v)| within the sum of their bounds")
 def _is_minus_mirror(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     ex = {"v": _fr(c["v"]), "n": _fr(c["n"])}
     bR = _bound("plane.reflect", target, dt, **ex)
@@ -711,7 +694,6 @@ rejects_law("plane.point_distance", lambda dtype: case(Q=V(dtype), B=V(dtype), n
      "Q = B + t n (rounded) is at signed distance t, on either side: |dist - t| <= the bound + "
      "|t||eps| + sum |n_i| |Q_i - B_i - t n_i| (the rounding of Q, bounded a priori)")
 def _signed_across(target, c):
-    skip_if_flushed(target, c)
     B, n, t = c["B"], c["n"], c["t"]
     dt = B.dtype
     Q, e = _rounding_of_step(B, t, n, dt)
@@ -727,7 +709,6 @@ def _signed_across(target, c):
 @law("equals_residual", ("plane.point_distance", "plane.residual"), _distance_cases,
      "the signed distance of Q from (B, n) is the residual (Q - B) . n, within the sum of both bounds")
 def _equals_residual(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     Qf, Bf, nf = _fr(c["Q"]), _fr(c["B"]), _fr(c["n"])
     bd = _bound("plane.point_distance", target, dt, Q=Qf, B=Bf, n=nf)[0]
@@ -763,7 +744,6 @@ rejects_law("line.point_distance", lambda dtype: case(Q=V(dtype), B=V(dtype), w=
      "Q = B + t w (rounded) is on the line: its distance is at most |w| |e| + the bound, e the "
      "a-priori rounding of Q (|w x (t w + e)| = |w x e|)")
 def _on_line(target, c):
-    skip_if_flushed(target, c)
     B, w, t = c["B"], c["w"], c["t"]
     dt = B.dtype
     Q, e = _rounding_of_step(B, t, w, dt)
@@ -779,7 +759,6 @@ def _on_line(target, c):
      "moving Q along the line does not change its distance: |d(Q + t w) - d(Q)| <= |w||e| + both "
      "bounds, e the a-priori rounding of Q + t w")
 def _along_line(target, c):
-    skip_if_flushed(target, c)
     Q, B, w, t = c["Q"], c["B"], c["w"], c["t"]
     dt = B.dtype
     Q2, e = _rounding_of_step(Q, t, w, dt)

@@ -204,7 +204,6 @@ def _matrix_then_divide(pid, mid):
          f"{mid} applied to [A, 1], then divided by W (exactly, in the law), is {pid}(A, d): within "
          f"{pid}'s bound plus the matrix's bounds carried through the product and the division")
     def check(target, c):
-        skip_if_flushed(target, c)
         dt = dtype_of(c)
         A, d = c["A"], c["d"]
         Af, df = _fr(A), _fr(d)
@@ -252,7 +251,6 @@ def _moderate(dtype):
      "The 2D cross product (P2 - P1) x (VP - P1) is 0 exactly; the bound carries both points' bounds "
      "through it")
 def _vanishing(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     A, A2, d = c["A"], c["A2"], c["d"]
     Af, A2f, df = _fr(A), _fr(A2), _fr(d)
@@ -290,7 +288,6 @@ def _midpoint_law(fid, name, doc):
 
     @law(name, fid, lambda dtype: case(A=strat(dtype), B=strat(dtype), d=_nonzero(dtype)), doc)
     def check(target, c):
-        skip_if_flushed(target, c)
         dt = dtype_of(c)
         A, B, d = c["A"], c["B"], c["d"]
         M = _mid(A, B)
@@ -327,7 +324,6 @@ def _size_law(fid, name, factor, doc):
 
     @law(name, fid, strategy, doc)
     def check(target, c):
-        skip_if_flushed(target, c)
         dt = dtype_of(c)
         A, B, d = c["A"], c["B"], c["d"]
         with np.errstate(all="ignore"):
@@ -358,7 +354,6 @@ _size_law("project.parallel", "size_unchanged", Fraction(1),
      "parallel segments (A, A + v) and (B, B + v) (the sums rounded in the law, exactly accounted for) "
      "project to parallel, indeed equal, vectors: P(A2) - P(A) - (P(B2) - P(B)) = ((A2 - A) - (B2 - B))_xy")
 def _parallel_lines(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     A, B, v, d = c["A"], c["B"], c["v"], c["d"]
     with np.errstate(all="ignore"):
@@ -473,7 +468,6 @@ def _look(target, c):
 @law("eye_to_origin", "view.look_at", _look_cases,
      "the eye maps to the origin: V^ [eye, 1] (formed exactly) is 0 within sum_j B_ij |eye_j| + B_i3")
 def _eye_to_origin(target, c):
-    skip_if_flushed(target, c)
     ex, M, B, Mh = _look(target, c)
     p = _h(ex["eye"])
     return _check(_err(_mv(Mh, p)[:3], [0, 0, 0]), _mv_err(M, B, p, [0] * 4)[:3], "V [eye, 1]")
@@ -483,7 +477,6 @@ def _eye_to_origin(target, c):
      "the target maps onto the -z axis at its distance: V^ [target, 1] = (0, 0, -|target - eye|) within "
      "the entries' bounds carried through the product")
 def _target_on_axis(target, c):
-    skip_if_flushed(target, c)
     ex, M, B, Mh = _look(target, c)
     p = _h(ex["target"])
     L = vnorm(vsub(ex["target"], ex["eye"]))
@@ -495,7 +488,6 @@ def _target_on_axis(target, c):
      "sum_k |R_ik| B_jk + B_ik |R_jk| + B_ik B_jk, and |det R^ - 1| <= prod_i (1 + |B_i|) - 1 "
      "(multilinearity and Hadamard; R the exact rows, |B_i| the rows' bound 2-norms)")
 def _rotation(target, c):
-    skip_if_flushed(target, c)
     ex, M, B, Mh = _look(target, c)
     R = [[_mp(x) for x in row[:3]] for row in M[:3]]
     Rh = [row[:3] for row in Mh[:3]]
@@ -521,7 +513,6 @@ def _rotation(target, c):
      "up maps into the half-plane x = 0, y >= 0 of eye space: R^ up = (0, |up| sin(phi), -|up| cos(phi)) "
      "exactly (phi = angle(target - eye, up)), within sum_k B_ik |up_k|")
 def _up_in_yz(target, c):
-    skip_if_flushed(target, c)
     ex, M, B, Mh = _look(target, c)
     up = ex["up"]
     D = vsub(ex["target"], ex["eye"])
@@ -666,7 +657,6 @@ def _corners_law(fid, perspective, zo):
 
     @law("corners", fid, _frustum_cases if perspective else _ortho_cases, doc())
     def check(target, c):
-        skip_if_flushed(target, c)
         ex = _box_inputs(c)
         l, r, b, t, n, f = (ex[k] for k in ("left", "right", "bottom", "top", "near", "far"))
         pts, want = [], []
@@ -703,7 +693,6 @@ def _monotone_law(fid):
          "wherever the exact depths differ by more than their two bounds (matrix bounds carried through "
          "the product and the division)")
     def check(target, c):
-        skip_if_flushed(target, c)
         dt = dtype_of(c)
         ex = _box_inputs(c)
         B = _bound4(fid, target, dt, **ex)
@@ -769,7 +758,6 @@ for _name, _vals, _rule, _lname in _NF_RULES:
      "(rounded in the law): within both bounds plus the exact difference that the law's rounding of "
      "t and r makes")
 def _equals_frustum(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     fovy, aspect, n, f = (c[k] for k in ("fovy", "aspect", "near", "far"))
     with np.errstate(all="ignore"):
@@ -887,7 +875,6 @@ def _pipeline_cases(dtype):
      "(w/2)(the a-priori NDC bound + that rounding); the side and up points' NDC signs are checked "
      "wherever the exact NDC is farther from 0 than its a-priori bound")
 def _pipeline(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     exl = {k: _fr(c[k]) for k in ("eye", "target", "up")}
     exp_ = {k: _fr(c[k]) for k in ("fovy", "aspect", "near", "far")}

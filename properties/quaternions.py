@@ -10,7 +10,6 @@ the two sides at the float inputs where they are equal only for exactly unit qua
 of the target's float outputs are formed exactly. No hand-set tolerances."""
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 
 import numpy as np
@@ -28,7 +27,7 @@ from .accuracy import call as _call, grid as _grid, compare as _compare, norm_mp
 from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import answer_set
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
-                       flat, flushes, in_domain, measure, nan_law, rejects_law, skip_if_flushed, spec_bounds)
+                       flat, flushes, in_domain, measure, nan_law, rejects_law, spec_bounds)
 from .law import OutOfDomain, Violation, dtype_of, law
 from .strategies import cast, floats, nonzero_vectors, unit_vectors, vectors
 from .transforms import _mabs, _madd, _product_error, angles, positive_angles, rotations3
@@ -206,7 +205,6 @@ def _ijk(target, c):
      "the product's scale at (bound of xh, |r|))",
      fixed=lambda dtype: [dict(_generic_pairs(dtype)[0], r=cast(dtype, GENERIC_UNIT[0]))])
 def _associative(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     p, q, r = c["p"], c["q"], c["r"]
     pq, bpq = _mul(target, dt, p, q)
@@ -223,7 +221,6 @@ def _associative(target, c):
      "not commutative: pq - qp = [0, 2 v1 x v2] exactly, within the two products' bounds (a product with "
      "v2 x v1, or a commutative one, fails wherever v1 x v2 != 0)", fixed=_generic_pairs)
 def _commutator(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     p, q = c["p"], c["q"]
     pq, b1 = _mul(target, dt, p, q)
@@ -238,7 +235,6 @@ def _commutator(target, c):
      "|pq| = |p||q|: the target's norm of its product against the product of its norms, within the norm's "
      "bounds and the product's (| |mh| - |m| | <= |mh - m|_2)", fixed=_generic_pairs)
 def _norm_multiplicative(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     p, q = c["p"], c["q"]
     m, bm = _mul(target, dt, p, q)
@@ -270,7 +266,6 @@ nan_law("quat.conjugate", _q_cases)
      "(pq)* = q* p*: the target's conjugate of its product against its product of the conjugates, within "
      "the two products' bounds (the conjugate is exact)", fixed=_generic_pairs)
 def _reverses(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     p, q = c["p"], c["q"]
     m, bm = _mul(target, dt, p, q)
@@ -295,7 +290,6 @@ rejects_law("quat.inverse", _fixed(lambda dt: [cast(dt, [0.0, 0, 0, 0]), cast(dt
      "q q^-1 = q^-1 q = [1, 0, 0, 0], formed exactly from the target's q^-1: |q xh - 1| <= the product's "
      "scale at (|q|, bound of xh)", fixed=lambda dtype: [{"q": cast(dtype, GENERIC[0])}])
 def _inverse_law(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     qf = exact_of(c["q"])
     _need("quat.inverse", dt, q=qf)
@@ -384,7 +378,6 @@ def _rotated(target, dt, q, v):
      "rotate(q, v) = to_matrix(q) v (formed exactly from the target's matrix): within rotate's bound plus "
      "|B| |v| (B to_matrix's bound; the two oracles are the same polynomial)")
 def _matches_matrix(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     q, v = c["q"], c["v"]
     qf, vf = exact_of(q), exact_of(v)
@@ -401,7 +394,6 @@ def _matches_matrix(target, c):
      "|rotate(q, v)| = |v| (a rotation), within |bound|_2 plus the exact | |R(q) v| - |v| | of the formula "
      "at a q unit only to within rounding")
 def _preserves_length(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     q, v = c["q"], c["v"]
     qf, vf = exact_of(q), exact_of(v)
@@ -435,7 +427,6 @@ def _right_handed(target, c):
      "q and -q are the same rotation: rotate(q, v) = rotate(-q, v), within the two bounds (the oracle is "
      "even in q)")
 def _rotate_sign(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     q, v = c["q"], c["v"]
     _need("quat.rotate", dt, q=exact_of(q), v=exact_of(v))
@@ -482,7 +473,6 @@ def _tm_sign(target, c):
      "of the two sides at p, q unit only to within rounding",
      fixed=lambda dtype: [dict(zip("pq", _generic_unit(dtype)))])
 def _composition(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     p, q = c["p"], c["q"]
     pf, qf = exact_of(p), exact_of(q)

@@ -25,7 +25,7 @@ from cgconform.spec.exact import MP, to_fraction, to_mp
 from .accuracy import call as _call  # shared helpers
 from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import (accuracy_law, as_mp, check_errors, exact_of, examples_law, flat,
-                       flushes, nan_law, rejects_law, skip_if_flushed, spec_bounds)
+                       flushes, nan_law, rejects_law, spec_bounds)
 from .law import OutOfDomain, Violation, dtype_of, law
 from .strategies import _exp_range, case, cast, floats, full_mantissas, parameters, scalars, vectors
 
@@ -295,7 +295,6 @@ rejects_law("homog.from_cartesian", lambda dtype: case(p=V(dtype), w=st.sampled_
      "to_cartesian(from_cartesian(p, w)) = p, within from_cartesian's bound divided by |w| plus "
      "to_cartesian's bound")
 def _round_trip(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     pf, wf = exact_of(c["p"]), to_fraction(c["w"])
     B1 = spec_bounds("homog.from_cartesian", target, dt, p=pf, w=wf)
@@ -325,7 +324,6 @@ nan_law("transform.apply", _apply_cases)
      "T(t) [v, 0] = [v, 0] exactly (a vector is not moved) and T(t) [p, 1] = [fl(p + t), 1] (a point "
      "is: one rounding per component)")
 def _moves_points(target, c):
-    skip_if_flushed(target, c)
     t, v = c["t"], c["v"]
     dt = t.dtype
     T = _call(target, "transform.translation", t=t)
@@ -362,7 +360,6 @@ def _composed(target, dt, A, B):
 @law("associative", "transform.compose", lambda dtype: case(A=matrices(dtype), B=matrices(dtype), C=matrices(dtype)),
      "(A B) C = A (B C): both ways within their composed bounds of the exact A B C")
 def _associative(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     A, B, Cm = c["A"], c["B"], c["C"]
     AB, bAB = _composed(target, dt, A, B)
@@ -379,7 +376,6 @@ def _associative(target, c):
      lambda dtype: case(A=matrices(dtype), B=matrices(dtype), P=homogeneous(dtype)),
      "P' = (M1 M2) P = M1 (M2 P): the rightmost matrix acts first")
 def _applies_in_order(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     A, B, P = c["A"], c["B"], c["P"]
     AB, bAB = _composed(target, dt, A, B)
@@ -434,7 +430,6 @@ def _group_law(fid, arg, combine, make, doc):
     compared with the exact F(a (+) b); F is exact, so only compose rounds."""
     @law("group", (fid, "transform.compose"), lambda dtype: case(a=V(dtype), b=V(dtype)), doc)
     def check(target, c):
-        skip_if_flushed(target, c)
         dt = dtype_of(c)
         Fa, Fb = _call(target, fid, **{arg: c["a"]}), _call(target, fid, **{arg: c["b"]})
         C, bC = _composed(target, dt, Fa, Fb)
@@ -505,7 +500,7 @@ rejects_law("transform.shear", lambda dtype: case(plane=st.sampled_from(["x", "z
      "a shear in directions yz leaves x unchanged, moves y and z by multiples of x only, fixes every "
      "point with x = 0 and keeps volumes (det 1); likewise for xz (driven by y) and xy (by z)")
 def _shear_fixes(target, c):
-    plane, sh = c["plane"], c["sh"]
+    plane = c["plane"]
     k, (a, b) = S.SHEAR_PLANES[plane]
     H = _m(_call(target, "transform.shear", **c))
     for j in range(4):
@@ -558,14 +553,6 @@ def _shear_angle(target, c):
 
 def _angle_cases(dtype):
     return case(angle=angles(dtype))
-
-
-def _rotation_exact(fid, angle):
-    axis = AXIS_OF.get(fid, "z")
-    R = S.rotation3(axis, angle)
-    if fid == "rotation.2d":
-        return [R[0][:2], R[1][:2]]
-    return S._pad(R) if fid in ROTATIONS4 else R
 
 
 def _orthonormal(fid):
@@ -686,7 +673,6 @@ rejects_law("transform.about_point", _not_affine, "M", S.AFFINE_RULE)
      "so for a linear M (a rotation, say) p stays; formed exactly from the target's M', within the "
      "translation column's bound")
 def _fixed_point(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     Mf, pf = _m(c["M"]), exact_of(c["p"])
     B = _bounds_grid("transform.about_point", target, dt, (4, 4), M=Mf, p=pf)
@@ -718,7 +704,6 @@ rejects_law("transform.invert", lambda dtype: case(M=singular(dtype)), "M", S.IN
 @law("inverse", "transform.invert", lambda dtype: case(M=invertible(dtype)),
      "M M^-1 = I, formed exactly from the target's M^-1: |M X^ - I| <= |M| B (B the inverse's bound)")
 def _inverse_law(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     Mf = _m(c["M"])
     if not get("transform.invert").domain_for(dt)(M=Mf):
@@ -735,7 +720,6 @@ def _matches_general(fid, cases):
          "difference of the two formulas at this M (0 unless M's rotation is orthonormal only to "
          "within rounding)")
     def check(target, c):
-        skip_if_flushed(target, c)
         dt = dtype_of(c)
         Mf = _m(c["M"])
         f = get(fid)
@@ -843,7 +827,6 @@ nan_law("transform.instance", _instance_cases)
      "the instance transform is T(t) R S(s), composed in that order (scale first, then orient, then "
      "locate), within the bounds of both computations")
 def _instance_order(target, c):
-    skip_if_flushed(target, c)
     dt = dtype_of(c)
     s, R, t = c["s"], c["R"], c["t"]
     M = _call(target, "transform.instance", **c)

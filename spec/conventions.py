@@ -25,16 +25,6 @@ UNIT_READINGS = ("a unit input within UNIT_TOL u of unit may be read as given or
 # The rule of every float argument from chapter 4 on: infinities are bad input (NaN propagates)
 FINITE_RULE = "must be finite: +-inf is no coordinate, angle or factor (NaN propagates as NaN)"
 
-ALL = {
-    "column_vectors": COLUMN_VECTORS,
-    "affine_types": AFFINE_TYPES,
-    "radians": RADIANS,
-    "unit_normal": UNIT_NORMAL,
-    "angle_range": ANGLE_RANGE,
-    "active_right_hand": ACTIVE_RIGHT_HAND,
-    "unit_readings": UNIT_READINGS,
-}
-
 # The seed's closing table ("Best Rotation Representation: choose the best representation for the
 # task"), with the reason the suite's laws bear out. Every conversion is many-to-one somewhere
 # (q and -q; Euler triples in gimbal lock; the axis sign at pi), so the laws compare rotations,

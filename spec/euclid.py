@@ -47,13 +47,6 @@ def _norm(P):
     return vnorm(P)
 
 
-def _rel(c_norm):
-    def scale(**kw):
-        return abs(c_norm(**kw))
-
-    return scale
-
-
 register(Formula(
     id="euclid.norm",
     title="Size of a vector |P| = sqrt(Px^2 + Py^2 + Pz^2)",

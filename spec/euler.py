@@ -22,7 +22,6 @@ Every float input of this chapter must be finite: +-inf raises (FINITE_RULE), Na
 from __future__ import annotations
 
 import functools
-import math
 
 from . import conventions as C
 from .exact import MP, to_fraction, to_mp, unit_roundoff

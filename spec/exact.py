@@ -44,11 +44,6 @@ def eta(dtype, flush: bool = False) -> float:
     return 2.0 ** emin if flush else 2.0 ** (emin - p + 1)
 
 
-def is_subnormal(x, dtype) -> bool:
-    p, emin, _ = fmt(dtype)
-    return x != 0 and abs(x) < 2.0 ** emin
-
-
 def to_fraction(x) -> Fraction:
     """The exact value of a finite float, or of an mpf."""
     if isinstance(x, Fraction):

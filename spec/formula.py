@@ -7,7 +7,7 @@ output are, the conventions it assumes, how accurate an implementation must be (
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Callable
 
 from . import conventions as _conv

@@ -13,7 +13,7 @@ import itertools
 from fractions import Fraction
 
 from . import conventions as C
-from .exact import MP, fmt, to_fraction, to_mp, unit_roundoff, vabs, vcross, vcross_products, vdot, vnorm, vsub
+from .exact import fmt, to_fraction, to_mp, unit_roundoff, vabs, vcross, vcross_products, vdot, vnorm, vsub
 from .formula import Arg, Erratum, Formula, Output, Tolerance, register
 
 SEC_PLANE_PARAM = "Parametric equation of a plane: 1) two vectors P, Q inside the plane and a point A"

@@ -24,7 +24,7 @@ from . import conventions as C
 from .exact import MP, to_fraction, to_mp, unit_roundoff, vcross, vdot
 from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, range_cap, register, require_finite
 from .planes import is_unit, unit_rule
-from .transforms import FINITE_RULE, ORTHO_TOL, matmul, orthonormal_to, transpose
+from .transforms import ORTHO_TOL, matmul, orthonormal_to, transpose
 
 SEC_MATH = "Quaternion Math: addition, multiplication, inverse, conjugate (and Quaternions (Imaginary Space): ijk = -1)"
 SEC_UNIT = "Unit Quaternions: |q| = sqrt(q0^2 + q1^2 + q2^2 + q3^2) = 1"

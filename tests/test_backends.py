@@ -6,7 +6,7 @@ import pytest
 from cgconform.impl import IMPLS
 from cgconform.properties import BACKENDS, ImplTarget
 from cgconform.properties.accuracy import flat, measure
-from cgconform.properties.target import backend_module, to_backend, from_backend
+from cgconform.properties.target import backend_module
 from cgconform.spec import all_formulas
 from cgconform.spec import exact as X
 

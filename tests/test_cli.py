@@ -49,18 +49,24 @@ def test_replay_reproduces_a_case():
     assert r.stdout.startswith("pass")
 
 
-def test_replay_of_a_failure_exits_1():
-    """A failing law's replay line, run again, reports the failure (exit 1)."""
-    sys.path.insert(0, ".")
+def test_replay_of_a_failure_exits_1(tmp_path):
+    """A failing law's replay line, run again on the failing target, reports the failure (exit 1);
+    impl itself passes that case (the counterexample is real input, not a broken case)."""
     from cgconform.properties import get_law, run_law
-
     from cgconform.properties.planted import all_planted, planted_target
 
     p = next(p for p in all_planted() if p.name == "midpoint_seed_literal")
     r = run_law(get_law("affine.midpoint:accuracy"), planted_target(p), "float64", "quick")
     assert r.status == "fail"
     case = r.replay.split("--case ", 1)[1].strip("'")
-    # impl itself passes on that case; the bug's counterexample is real input
+    (tmp_path / "midpoint_bug.py").write_text(
+        "from cgconform.properties.planted import all_planted, planted_target\n\n\n"
+        "def target():\n"
+        "    return planted_target(next(p for p in all_planted() if p.name == 'midpoint_seed_literal'))\n")
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join([str(tmp_path), os.environ.get("PYTHONPATH", "")])}
+    bad = cg("replay", "affine.midpoint:accuracy", "--target", "midpoint_bug:target", "--case", case, check=False,
+             env=env)
+    assert bad.returncode == 1 and bad.stdout.startswith("FAIL"), bad.stdout + bad.stderr
     assert cg("replay", "affine.midpoint:accuracy", "--target", "impl-numpy", "--case", case).returncode == 0
 
 

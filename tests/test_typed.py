@@ -12,7 +12,9 @@ def test_seed_examples_through_the_typed_layer(backend):
         backend_module(backend)
     except ImportError:
         pytest.skip(backend)
-    arr = lambda v: to_backend(backend, np.asarray(v, dtype=np.float64))
+    def arr(v):
+        return to_backend(backend, np.asarray(v, dtype=np.float64))
+
     A, B = Point(arr([1, 2, 0])), Point(arr([2, 1, 0]))
     P = B - A
     assert isinstance(P, Vector)

@@ -99,7 +99,9 @@ class Spatialmath(Adapter):
             theta, v = f["tr2angvec"](arr(R))
             return theta_axis(theta, np.asarray(v, dtype=np.float64))
 
-        rot = lambda g: per_item(lambda angle: g(float(angle)), {"angle": ()}, (3, 3))
+        def rot(g):
+            return per_item(lambda angle: g(float(angle)), {"angle": ()}, (3, 3))
+
         return {
             "rotation.x": rot(f["rotx"]),
             "rotation.y": rot(f["roty"]),

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from cgconform.impl import IMPLS, Point, Vector
+from cgconform.impl import Point, Vector
 from cgconform.properties.target import typed_probe
 
 from . import Planted

@@ -3,7 +3,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from cgconform.impl import IMPLS
 from cgconform.properties.target import ImplTarget
 
 from . import Planted

@@ -6,7 +6,6 @@ from __future__ import annotations
 import numpy as np
 
 from cgconform.impl import planes as P
-from cgconform.spec.errors import DomainError
 
 from . import Planted
 from .generic import float32_inside, nan_swallowed
