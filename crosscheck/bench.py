@@ -294,7 +294,8 @@ def regimes_markdown(rows) -> str:
     for r in rows:
         w, m = r["worst"], r["median"]
         out.append(f"| {r['regime']} | `{r['id']}` | {r['n']} | {w['impl-numpy']:.3g} | {m['impl-numpy']:.3g} | "
-                   f"{w['scipy']:.3g} | {m['scipy']:.3g} |" + "".join(f" {w[k]:.3g} |" if k in w else " - |" for k in others))
+                   f"{w['scipy']:.3g} | {m['scipy']:.3g} |"
+                   + "".join(f" {w[k]:.3g} |" if k in w else " - |" for k in others))
     out.append("\nErrors against the spec's exact oracle, worst component, in units of u scale (the spec's "
                "bound over its c; u = 2^-53).")
     return "\n".join(out)

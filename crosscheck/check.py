@@ -121,7 +121,8 @@ class _Session:
         if "name" in h:
             return TargetReport(h["name"], h["version"], h["conventions"], variants=h.get("variants") or {},
                                 variant_of=h.get("variant_of", ""))
-        return TargetReport(self.name, status="skipped" if "skip" in h else "error", reason=h.get("skip") or h.get("error"),
+        return TargetReport(self.name, status="skipped" if "skip" in h else "error",
+                            reason=h.get("skip") or h.get("error"),
                             kind=h.get("kind", ""))
 
     def ask(self, request: dict):
@@ -251,7 +252,8 @@ def _group(session, target_name, fid, g, tc, outcomes) -> dict:
     todo = [t["tcId"] for t in g["tests"] if tc is None or t["tcId"] in tc]
     incidents, msg = [], None
     while True:
-        msg, incident = session.ask({"vectors": {"specId": fid, "group": g}, "tc": todo, "outcomes": outcomes is not None})
+        msg, incident = session.ask({"vectors": {"specId": fid, "group": g}, "tc": todo,
+                                     "outcomes": outcomes is not None})
         if incident is None:
             break
         at = (incident["case"] or {}).get("tcId")
@@ -269,7 +271,8 @@ def _group(session, target_name, fid, g, tc, outcomes) -> dict:
                                                                               "crashed"))
         for t in not_run:
             outcomes[(fid, t)] = (g["law"], g["dtype"], V.Outcome("not-checked", message="not run: the target "
-                                                                  f"crashed or hung {len(incidents)} times in this group"))
+                                                                  f"crashed or hung {len(incidents)} times "
+                                                                  "in this group"))
     if not incidents:
         return msg
     # an error: the incidents first (each with its tcId), then what the other tests found
@@ -283,7 +286,8 @@ def _group(session, target_name, fid, g, tc, outcomes) -> dict:
         rest += f"; the other tests: {msg['status']}" + (f" ({msg['message']})" if msg.get("message") else "")
     first = crashed[0] if crashed else None
     test = next((t for t in g["tests"] if t["tcId"] == first), None)
-    res.update(status="error", severity="crashed", message=f"{where}: {said}{rest}", failing=sorted(set(res.get("failing", [])) | set(crashed)),
+    res.update(status="error", severity="crashed", message=f"{where}: {said}{rest}",
+               failing=sorted(set(res.get("failing", [])) | set(crashed)),
                counterexample={"tcId": first, "inputs": test["inputs"]} if test else None,
                replay=V.replay_command(shlex.quote(session.name), fid, first) if test else "")
     return res
@@ -376,14 +380,16 @@ def junit_xml(reports) -> str:
         out.append(f"  <testsuite name={quoteattr(t.name)} tests=\"{max(len(res), 1)}\" failures=\"{fails}\" "
                    f"errors=\"{errors}\" skipped=\"{skips}\">")
         if t.status != "checked":  # an error, not a skip: the gate exits 2 on it
-            out.append(f"    <testcase classname={quoteattr(t.name)} name=\"load\"><error message={quoteattr(t.reason)}/>"
+            out.append(f"    <testcase classname={quoteattr(t.name)} name=\"load\">"
+                       f"<error message={quoteattr(t.reason)}/>"
                        "</testcase>")
         for r in res:
             name = quoteattr(f"{r['law']}[{r['dtype']}]")
             body = ""
             if r["status"] in ("fail", "error"):
                 text = escape(r["message"] + ("\nreplay: " + r["replay"] if r.get("replay") else ""))
-                body = f"<{'failure' if r['status'] == 'fail' else 'error'} message={quoteattr(r['message'][:200])}>{text}" \
+                body = f"<{'failure' if r['status'] == 'fail' else 'error'} " \
+                       f"message={quoteattr(r['message'][:200])}>{text}" \
                        f"</{'failure' if r['status'] == 'fail' else 'error'}>"
             elif r["status"] == "skip":
                 body = f"<skipped message={quoteattr(r['message'])}/>"

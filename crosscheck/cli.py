@@ -657,7 +657,8 @@ def parser() -> argparse.ArgumentParser:
     ck.add_argument("--dtype", action="append", choices=["float32", "float64"], help="only this dtype (repeatable)")
     ck.add_argument("--json", help="write the results to this file")
     ck.add_argument("--junit", help="write JUnit XML to this file")
-    ck.add_argument("--timeout", type=float, default=None, help="seconds per law and dtype before the target counts as hung")
+    ck.add_argument("--timeout", type=float, default=None,
+                    help="seconds per law and dtype before the target counts as hung")
     ck.add_argument("--known", help="a known-deviations file: the failures it lists do not fail the run")
     ck.add_argument("--variants", action="store_true",
                     help="also each API variant of each target named, judged as a target of its own, name[variant] "
@@ -678,7 +679,8 @@ def parser() -> argparse.ArgumentParser:
     vc = vsub.add_parser("check", help="check targets against the vectors (exit codes and JSON as `check`)",
                          epilog=GATE_EXITS, formatter_class=argparse.RawDescriptionHelpFormatter)
     vc.add_argument("--target", action="append", required=True, help="as for `check` (repeatable)")
-    vc.add_argument("--vectors", help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
+    vc.add_argument("--vectors",
+                    help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
     vc.add_argument("--id", action="append", help="only this ID (repeatable)")
     vc.add_argument("--tc", action="append", type=int, help="only this tcId (repeatable; with --id)")
     vc.add_argument("--dtype", action="append", choices=["float32", "float64"])
@@ -693,7 +695,8 @@ def parser() -> argparse.ArgumentParser:
                                            "(how much room each tolerance leaves it)")
     vt.add_argument("--record", help="a record written by `cgconform record`")
     vt.add_argument("--target", help="record this target now (as `cgconform record`)")
-    vt.add_argument("--vectors", help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
+    vt.add_argument("--vectors",
+                    help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
     vt.add_argument("--id", action="append", help="only this ID (repeatable; with --target)")
     vt.add_argument("--timeout", type=float, default=None, help="as for `vectors check`")
     vt.add_argument("--json", help="write the rows to this file")
@@ -705,7 +708,8 @@ def parser() -> argparse.ArgumentParser:
                                "found, or an input file is malformed (nothing is written)")
     rc.add_argument("--target", required=True)
     rc.add_argument("--out", required=True)
-    rc.add_argument("--vectors", help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
+    rc.add_argument("--vectors",
+                    help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
     rc.add_argument("--id", action="append", help="only this ID (repeatable)")
     rc.add_argument("--timeout", type=float, default=None, help="seconds per test group (as for `vectors check`)")
     rc.set_defaults(fn=cmd_record)
@@ -714,7 +718,8 @@ def parser() -> argparse.ArgumentParser:
                                "is malformed or holds no judged test, or no vectors were found")
     df.add_argument("record")
     df.add_argument("--target", required=True)
-    df.add_argument("--vectors", help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
+    df.add_argument("--vectors",
+                    help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
     df.add_argument("--id", action="append", help="only this ID (default: the record's)")
     df.add_argument("--factor", type=float, default=10.0,
                     help="an error (in units of the tolerance, at least 0.01) grown by more than this is a regression")

@@ -152,7 +152,8 @@ def input_rounding_reach(formula, test, dtype_name) -> list | None:
     quaternion's sign, an axis that a 32 u rounding turns anywhere. REACH times the first move covers
     an answer linear in the inputs, or one a rounding by u already moves anywhere (sin of 1e300).
     None where a perturbed input leaves the oracle's domain."""
-    first, whole = rounding_reach(formula, test, dtype_name, (1,)), rounding_reach(formula, test, dtype_name, range(1, REACH + 1))
+    first, whole = (rounding_reach(formula, test, dtype_name, (1,)),
+                    rounding_reach(formula, test, dtype_name, range(1, REACH + 1)))
     if first is None or whole is None:
         return None
     return [max(REACH * a, b) for a, b in zip(first, whole)]
@@ -186,7 +187,8 @@ def rounding_reach(formula, test, dtype_name, sizes) -> list | None:
                 for step in (sign * k for k in sizes for sign in (1, -1)):
                     vals = [x + step * max(u * abs(x), half_eta) if i == j else x for i, x in enumerate(flat(v))]
                     moved = dict(ex)
-                    moved[arg.name] = np.reshape(np.asarray(vals, dtype=object), np.shape(np.asarray(v, dtype=object))).tolist() \
+                    moved[arg.name] = np.reshape(np.asarray(vals, dtype=object),
+                                                 np.shape(np.asarray(v, dtype=object))).tolist() \
                         if isinstance(v, list) else vals[0]
                     got = [X.to_mp(x) for x in flat(formula.oracle(**moved))]
                     worst = [max(w, abs(g - b)) for w, g, b in zip(worst, got, base)]

@@ -34,7 +34,8 @@ def _fmt(cell) -> str:
 def _grid(results, targets, merge=False):
     cells = _cells(results, merge)
     ids = sorted({r.ids[0] for r in results if r.status != "skip"} or {r.ids[0] for r in results})
-    cols = [(t.name, None) for t in targets] if merge else [(t.name, d) for t in targets for d in ("float32", "float64")]
+    cols = ([(t.name, None) for t in targets] if merge
+            else [(t.name, d) for t in targets for d in ("float32", "float64")])
     return ids, cols, cells
 
 
@@ -62,7 +63,8 @@ def summary_table(results, targets, merge=False, list_failures=True) -> str:
     elif fails:
         lines += ["", f"{len(fails)} failing:"]
         for r in fails:
-            lines.append(f"  {r.law} on {r.target} {r.dtype}" + (f" ({r.severity})" if r.severity else "") + f": {r.message}")
+            lines.append(f"  {r.law} on {r.target} {r.dtype}" + (f" ({r.severity})" if r.severity else "")
+                         + f": {r.message}")
             if r.replay:
                 lines.append(f"    replay: {r.replay}")
     else:
@@ -87,7 +89,8 @@ def summary_markdown(results, targets, report, merge=False) -> str:
     if fails:
         out.append("## Failures")
         for r in fails:
-            out += [f"- `{r.law}` on {r.target} {r.dtype}" + (f" ({r.severity})" if r.severity else "") + f": {r.message}"
+            out += [f"- `{r.law}` on {r.target} {r.dtype}" + (f" ({r.severity})" if r.severity else "")
+                    + f": {r.message}"
                     + (f" (documented: {r.documented})" if getattr(r, "documented", "") else ""),
                     f"  - replay: `{r.replay}`"]
     return "\n".join(out) + "\n"

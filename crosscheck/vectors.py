@@ -701,7 +701,8 @@ def _invalid_test(formula, law_name, origin, case, dtype) -> dict:
         from cgconform.properties import get_law
 
         argument, rule = get_law(f"{formula.id}:{law_name}").bad
-        flags, comment, expect = _bad_flags(formula, case, argument, rule), f"bad input: {argument} {rule}", "raise-or-nan"
+        flags, comment, expect = (_bad_flags(formula, case, argument, rule), f"bad input: {argument} {rule}",
+                                  "raise-or-nan")
     t = {"comment": comment, "flags": sorted(set(flags) | set(extra)), "inputs": _inputs_json(formula, case),
          "result": "invalid", "expected": None, "expect": expect}
     if origin != "nan":
@@ -714,7 +715,8 @@ def _header(formula, groups, n) -> dict:
 
     t = formula.tolerance
     used = sorted({f for g in groups for test in g["tests"] for f in test["flags"]})
-    eqs = sorted({test.get("equivalence", "none") for g in groups for test in g["tests"] if test["result"] != "invalid"})
+    eqs = sorted({test.get("equivalence", "none") for g in groups for test in g["tests"]
+                  if test["result"] != "invalid"})
     expects = sorted({test["expect"] for g in groups for test in g["tests"] if test["result"] == "invalid"})
     rules = sorted({k for g in groups for test in g["tests"] for k in RULES if k in test})
     return {
@@ -1020,12 +1022,14 @@ def judge(formula, test, got, dtype_name, flush: bool = False) -> float | None:
         worst = min(worst, 1.0) if inside else max(worst, math.nextafter(1.0, math.inf))
         if worst < best:
             best = Measured(worst, err, tol[at], magnitude=abs(float(want[at])))
-            detail = f"component {at}: got {have[at]!r}, expected {want[at]!r}, |error| {err:.3g} > tolerance {tol[at]:.3g}"
+            detail = (f"component {at}: got {have[at]!r}, expected {want[at]!r}, "
+                      f"|error| {err:.3g} > tolerance {tol[at]:.3g}")
     if eq == "unit-axis" and math.isfinite(best):
         n = X.MP.sqrt(sum((X.to_mp(Fraction(h)) ** 2 for h in have[1:]), X.MP.mpf(0)))
         e = float(abs(n - 1))
         if e > test["axisNormTolerance"]:
-            raise Violation(f"| |axis| - 1 | = {e:.3g} > {test['axisNormTolerance']:.3g}", e / test["axisNormTolerance"])
+            raise Violation(f"| |axis| - 1 | = {e:.3g} > {test['axisNormTolerance']:.3g}",
+                            e / test["axisNormTolerance"])
     if best > 1:
         raise Violation(detail, best)
     if "traceTolerance" in test:
@@ -1046,7 +1050,8 @@ def _rotation_rule(have: list, test: dict):
     tol = Fraction(test["traceTolerance"])
     r = _ratio(e, tol)
     r = min(r, 1.0) if e <= tol else max(r, math.nextafter(1.0, math.inf))
-    m = Measured(r, float(e), float(tol), metric="absolute error of the trace", magnitude=abs(float(unnum(test["trace"]))))
+    m = Measured(r, float(e), float(tol), metric="absolute error of the trace",
+                 magnitude=abs(float(unnum(test["trace"]))))
     if r > 1:
         raise Violation(f"trace {float(R[0][0] + R[1][1] + R[2][2])!r}, the exact angle's {test['trace']!r}: "
                         f"|error| {float(e):.3g} > traceTolerance {float(tol):.3g}", m)
@@ -1117,7 +1122,8 @@ def _rejection(formula, test, target, e) -> str | None:
         return "the spec's NaN policy asks for a DomainError"
     from cgconform.properties.accuracy import own_rejection
 
-    return None if own_rejection(formula, target, test.get("argument", ""), e) else "not a rejection of the input (a crash)"
+    return (None if own_rejection(formula, target, test.get("argument", ""), e)
+            else "not a rejection of the input (a crash)")
 
 
 def skip_reason(target_name: str, supported: bool, target_dtypes, fid: str, dtype: str) -> str:
@@ -1245,7 +1251,8 @@ def load_record(path) -> dict:
     the rule when it is not one."""
     rec = read_json(path, "record file")
     if not isinstance(rec, dict) or rec.get("schema") != RECORD_SCHEMA:
-        raise InputFileError(f"{path} is not a record written by `cgconform record` ($.schema is not {RECORD_SCHEMA!r})")
+        raise InputFileError(f"{path} is not a record written by `cgconform record` "
+                             f"($.schema is not {RECORD_SCHEMA!r})")
     err = schema_error(validator(RECORD_FILE_SCHEMA), rec)
     if err:
         raise InputFileError(f"record file {path}: {err}")

@@ -8,7 +8,8 @@ Within pi/2 of a half-turn, the matrix of a rotation vector comes from the homog
 (cot(t/2) |s|, s) of the exact scaled s, with t = |r| in double length (Rodrigues' diagonal cancels
 there). From a matrix: quat.from_matrix's Newton-Schulz step and Shepperd branch, then the angle as
 2 atan2(|v|, |w|), never acos((tr R - 1)/2); below about 1e-4 rad the rotation vector straight from
-the double-length skew part of the Newton-Schulz step (one rounding, not quat.from_matrix's few). Inputs are checked (unit axes and quaternions,
+the double-length skew part of the Newton-Schulz step (one rounding, not quat.from_matrix's few). Inputs are checked
+(unit axes and quaternions,
 rotation matrices, nonzero directions, k in [0, 1]), never normalised; +-inf is named first (it
 breaks the other rules too)."""
 from __future__ import annotations

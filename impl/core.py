@@ -1,5 +1,5 @@
 """What every impl function shares: the registry of implemented IDs, the array namespace, and
-the bad-input rules (DESIGN.md: raise ``DomainError`` naming the argument and the rule; inside
+the bad-input rules (docs/design.md: raise ``DomainError`` naming the argument and the rule; inside
 jit/tracing, where raising is impossible, answer NaN instead)."""
 from __future__ import annotations
 

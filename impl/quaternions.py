@@ -16,7 +16,8 @@ from cgconform.spec.transforms import ORTHO_TOL
 
 from cgconform.spec.transforms import FINITE_RULE
 
-from .core import asarrays, assemble, exact_jit, frexp, implements, is_traced, lastdot, need_shape, reject, times_pow2, to_binade, unit_roundoff
+from .core import (asarrays, assemble, exact_jit, frexp, implements, is_traced, lastdot, need_shape, reject, times_pow2,
+                   to_binade, unit_roundoff)
 from .transforms import _matmul
 
 __all__ = ["quat_mul", "quat_conjugate", "quat_norm", "quat_inverse", "quat_from_axis_angle", "quat_rotate",

@@ -95,7 +95,8 @@ def component_bounds(formula: Formula, ex: dict, dtype, flush: bool = False, set
         return bounds
     if tol.cap_rounding:
         rounding = {"u": X.MP.mpf(X.unit_roundoff(dtype)), "eta": X.MP.mpf(X.eta(dtype, flush))}
-        caps = flat(cached("cap", formula, f"{dtype}{'/flush' if flush else ''}", ex, lambda: tol.cap(**ex, **rounding)))
+        caps = flat(cached("cap", formula, f"{dtype}{'/flush' if flush else ''}", ex,
+                           lambda: tol.cap(**ex, **rounding)))
     else:
         caps = flat(cached("cap", formula, "", ex, lambda: tol.cap(**ex)))
     return [min(b, X.to_mp(a) + bound_of(formula, dtype, s, flush, e))
@@ -344,7 +345,8 @@ def examples_law(formula_id: str, equivalents=None):
 
 def representable(formula: Formula, case: dict, example) -> bool:
     """Does the case (an example's inputs cast to a dtype) hold the example's inputs exactly?"""
-    return all(not isinstance(case[a.name], np.ndarray) or X.fractions_of(case[a.name]) == _exactly(example.inputs[a.name])
+    return all(not isinstance(case[a.name], np.ndarray)
+               or X.fractions_of(case[a.name]) == _exactly(example.inputs[a.name])
                for a in formula.inputs)
 
 
@@ -426,7 +428,8 @@ def rejects_law(formula_id: str, strategy, argument: str, rule: str, name="rejec
             if own_rejection(formula, target, argument, e):
                 note_behaviour(f"raises {type(e.original).__name__}")
                 return None  # another library's own error: rejected, reported as behaviour
-            raise Violation(f"bad input ({argument}: {rule}) raised {e}, not a DomainError naming {argument!r}") from None
+            raise Violation(f"bad input ({argument}: {rule}) raised {e}, "
+                            f"not a DomainError naming {argument!r}") from None
         arr = np.asarray(got, dtype=float)
         if np.all(np.isnan(arr)):
             note_behaviour("NaN")
@@ -539,7 +542,7 @@ def norm_mp(xs):
 
 
 def geodesic(A, B):
-    """The rotation angle between two (near-)rotation matrices, stably (DESIGN's metric, never acos of
+    """The rotation angle between two (near-)rotation matrices, stably (the design's metric, never acos of
     a trace): 2 asin(|A - B|_F / (2 sqrt 2)), in mpf."""
     f = norm_mp([as_mp(x) - as_mp(y) for x, y in zip(flat(A), flat(B))])
     return 2 * X.MP.asin(min(X.MP.mpf(1), f / (2 * X.MP.sqrt(2))))

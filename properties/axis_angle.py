@@ -27,7 +27,8 @@ from cgconform.spec import transforms as T
 from cgconform.spec.exact import MP, to_fraction, to_mp
 from cgconform.spec.planes import unit_rule
 
-from .accuracy import call as _call, grid as _grid, compare as _compare, norm_mp as _norm2, need as _need  # shared helpers
+from .accuracy import (call as _call, grid as _grid, compare as _compare, norm_mp as _norm2,
+                       need as _need)  # shared helpers
 from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import answer_set, component_bounds, oracle_of
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
@@ -291,7 +292,8 @@ def _orthonormal(target, c):
               + abs(Gx[i][j] - (1 if i == j else 0)) for j in range(3)] for i in range(3)]
     err = [[abs(to_mp(G[i][j]) - (1 if i == j else 0)) for j in range(3)] for i in range(3)]
     w = check_errors(flat(err), flat(bound), "R^T R vs I")
-    det = (Rf[0][0] * (Rf[1][1] * Rf[2][2] - Rf[1][2] * Rf[2][1]) - Rf[0][1] * (Rf[1][0] * Rf[2][2] - Rf[1][2] * Rf[2][0])
+    det = (Rf[0][0] * (Rf[1][1] * Rf[2][2] - Rf[1][2] * Rf[2][1])
+           - Rf[0][1] * (Rf[1][0] * Rf[2][2] - Rf[1][2] * Rf[2][0])
            + Rf[0][2] * (Rf[1][0] * Rf[2][1] - Rf[1][1] * Rf[2][0]))
     if not det > 0:
         raise Violation(f"det R = {float(det)}: not a rotation", severity="wrong answer")

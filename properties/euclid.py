@@ -55,7 +55,8 @@ def _check(err, bound, what):
         raise Violation(f"{what}: not finite", math.inf, severity="NaN or inf")
     ratio = float(np.max(err / bound))
     if ratio > 1:
-        raise Violation(f"{what}: error {np.max(err):.3g} above the bound {float(bound[np.argmax(err / bound)]):.3g}", ratio)
+        raise Violation(f"{what}: error {np.max(err):.3g} above the bound "
+                        f"{float(bound[np.argmax(err / bound)]):.3g}", ratio)
     return ratio
 
 

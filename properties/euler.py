@@ -189,8 +189,8 @@ def rotations(dtype):
 
     outer = st.floats(-math.pi, math.pi)
     at_lock = st.builds(locked, seqs(), outer, outer, st.integers(0, 1), st.integers(1, 52),
-                        st.sampled_from([1.0, -1.0]), st.sampled_from([0, 1, 2, 3, 4, 5, 2, 4, 2, 4]), near_lock_offsets(dtype),
-                        st.floats(0.1, 3.0))
+                        st.sampled_from([1.0, -1.0]), st.sampled_from([0, 1, 2, 3, 4, 5, 2, 4, 2, 4]),
+                        near_lock_offsets(dtype), st.floats(0.1, 3.0))
     general = st.builds(lambda seq, R: {"R": R, "seq": seq}, seqs(), rotation_matrices(dtype))
     return st.one_of(general, at_lock)
 

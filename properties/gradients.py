@@ -2,7 +2,8 @@
 OpenCV's Jacobian output), the derivative of each rotation ID agrees with the oracle's.
 
 ``<ID>:gradient`` draws the cases of ``<ID>:accuracy`` (its fixed edge cases too, every k-th of
-them up to MAX_FIXED: the identity, r = 0, near pi, near the lock), weights the output by fixed w (1.0 to 1.5, so no component
+them up to MAX_FIXED: the identity, r = 0, near pi, near the lock), weights the output by fixed w (1.0 to 1.5, so no
+component
 cancels another), and compares the target's d/dx sum(w * f(x)) with the oracle's, found by
 differences at 60 digits (steps 1e-25 relative; where the forward and backward quotients differ,
 f has no derivative at x, a branch switch or the lock, and the case is not counted).
@@ -185,7 +186,8 @@ def gradient_law(formula_id: str) -> None:
         norms = [X.MP.sqrt(X.to_mp(sum(v * v for v in _values(ex[n])))) for n in names]
         norms = [v for v in norms if v != 0]
         under = X.MP.mpf(X.eta(dtype, flushes(target))) / min(norms) if norms else 0
-        if formula.tolerance is not None and max(abs(X.to_mp(c)) for c in flat(formula.tolerance.scale(**ex))) * C_GRAD * u > 1:
+        if (formula.tolerance is not None
+                and max(abs(X.to_mp(c)) for c in flat(formula.tolerance.scale(**ex))) * C_GRAD * u > 1):
             # the value's own condition number exceeds 1/(C u): the spec's bound on the value is
             # O(1) (in the lock zone, at |r| = 1e15), and so says nothing of its derivative
             raise OutOfDomain("the value is too ill-conditioned here for its derivative to be judged")
@@ -216,7 +218,8 @@ def gradient_law(formula_id: str) -> None:
         for n in names:
             g = np.asarray(grads[n], dtype=np.float64).reshape(-1)
             if not np.all(np.isfinite(g)):
-                raise Violation(f"d/d{n} of sum(w f) is {g.tolist()}: not finite where f is smooth", float("inf"), severity="NaN or inf")
+                raise Violation(f"d/d{n} of sum(w f) is {g.tolist()}: not finite where f is smooth", float("inf"),
+                                severity="NaN or inf")
             x = _values(ex[n])
             g = tangent(kinds[n], x, [X.to_mp(Fraction(float(v))) for v in g])
             exact = [sign * v for v in tangent(kinds[n], x, g1[n])]

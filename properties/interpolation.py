@@ -700,7 +700,8 @@ def _controls_cases(dtype):
 accuracy_law("quat.bezier_controls", _controls_cases)
 nan_law("quat.bezier_controls", _controls_cases)
 for _arg in ("q_prev", "q", "q_next"):
-    rejects_law("quat.bezier_controls", _fixed_cases(lambda dt, _a=_arg: _bad_unit_cases(dt, _a, ("q_prev", "q", "q_next"))),
+    rejects_law("quat.bezier_controls",
+                _fixed_cases(lambda dt, _a=_arg: _bad_unit_cases(dt, _a, ("q_prev", "q", "q_next"))),
                 _arg, S.unit_rule(_arg), name=f"rejects_{_arg}")
 rejects_law("quat.bezier_controls", lambda dtype: st.sampled_from(SPECIAL).map(
     lambda q: {"q_prev": cast(dtype, q), "q": cast(dtype, q), "q_next": -cast(dtype, q)}), "q_next",
@@ -759,7 +760,8 @@ def _circle_keys(dtype):
         return np.stack([_at_angle(q, r, j * t, dtype) if j else cast(dtype, q) for j in range(4)]).astype(dtype)
 
     return st.builds(lambda k, u: {"keys": k, "u": np.asarray(u, dtype=dtype)},
-                     st.builds(keys, unit_quaternions(dtype), dirs, t), st.lists(generic_u(dtype), min_size=3, max_size=3))
+                     st.builds(keys, unit_quaternions(dtype), dirs, t),
+                     st.lists(generic_u(dtype), min_size=3, max_size=3))
 
 
 @law("constant_speed", ("quat.bezier_controls",), _circle_keys,
@@ -838,7 +840,8 @@ def _sph_cases(dtype):
                                              _at_angle(pq[1], r2, 0.4 * _angle(pq[0], pq[1]), dtype), pq[1]),
                          moderate_pairs(dtype).map(lambda pq: (pq[0], pq[1] if cr.dot(pq[0], pq[1]) > 0 else -pq[1])),
                          dirs, dirs)
-    parts = st.one_of(independent, near, equal, collinear, ctrl).filter(lambda t: all(np.all(np.isfinite(x)) for x in t))
+    parts = st.one_of(independent, near, equal, collinear, ctrl).filter(
+        lambda t: all(np.all(np.isfinite(x)) for x in t))
     make = lambda t, u: {"q0": t[0], "a": t[1], "b": t[2], "q1": t[3], "u": u}  # noqa: E731
     return st.one_of(st.builds(make, parts, params(dtype)), st.builds(make, moderate, generic_u(dtype)),
                      st.builds(make, ctrl, generic_u(dtype)))

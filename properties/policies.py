@@ -431,7 +431,8 @@ def _slightly_off(dtype):
     library that projects only beyond a tolerance (scipy: |R R^T - I| > 1e-12) answers for M itself."""
     R = np.array([[0.36, 0.48, -0.8], [-0.8, 0.6, 0.0], [0.48, 0.64, 0.6]])
     E = np.array([[0.0, 1.0, -0.5], [0.25, 0.0, 0.75], [-1.0, 0.5, 0.0]])
-    return [_product(R, np.eye(3) + 2.0 ** -(_p(dtype) - 12) * E), _product(R, np.eye(3) + 2.0 ** -(_p(dtype) - 20) * E.T)]
+    return [_product(R, np.eye(3) + 2.0 ** -(_p(dtype) - 12) * E),
+            _product(R, np.eye(3) + 2.0 ** -(_p(dtype) - 20) * E.T)]
 
 
 def _fixed(formula_id: str):

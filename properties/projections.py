@@ -72,7 +72,8 @@ def _answer(target, fid, /, **case):
     an inf or NaN there (a naive glFrustum's -2fn/(f - n) overflowing, say) is a violation."""
     got = np.asarray(_call(target, fid, **case))
     if not np.all(np.isfinite(np.asarray(got, dtype=np.float64))):
-        raise Violation(f"{fid} gave {got.tolist()}: not finite, though the exact answer is", math.inf, severity="NaN or inf")
+        raise Violation(f"{fid} gave {got.tolist()}: not finite, though the exact answer is", math.inf,
+                        severity="NaN or inf")
     return _fr(got)
 
 
@@ -186,8 +187,8 @@ rejects_law("project.perspective",
 accuracy_law("project.perspective_matrix", lambda dtype: case(d=_nonzero(dtype)))
 nan_law("project.perspective_matrix", lambda dtype: case(d=_nonzero(dtype)))
 rejects_law("project.perspective_matrix",
-            lambda dtype: st.builds(lambda z, others, i: {"d": cast(dtype, np.insert(np.asarray(others, dtype=np.float64),
-                                                                                      i, z))},
+            lambda dtype: st.builds(lambda z, others, i: {"d": cast(dtype, np.insert(
+                                        np.asarray(others, dtype=np.float64), i, z))},
                                     st.sampled_from([0.0, -0.0]), st.lists(_nonzero(dtype).map(float), min_size=2,
                                                                            max_size=2), st.integers(0, 2)),
             "d", "must be nonzero (a batch with one zero d)")
@@ -739,11 +740,13 @@ accuracy_law("view.perspective", _persp_view_cases)
 nan_law("view.perspective", _persp_view_cases)
 def _persp_bases(dtype):
     return _named(dtype, ("fovy", "aspect", "near", "far"), [(1.0, 1.5, 0.1, 100), (0.5, 0.75, 2.0 ** -20, 2.0 ** 20),
-                                                             (3.0, 2.0, 1, 1.5), (2.0 ** -20, 2.0 ** 10, 2.0 ** 40, 2.0 ** 41)])
+                                                             (3.0, 2.0, 1, 1.5),
+                                                             (2.0 ** -20, 2.0 ** 10, 2.0 ** 40, 2.0 ** 41)])
 
 
 rejects_law("view.perspective", lambda dtype: _bad(_persp_bases(dtype), "fovy",
-                                                   lambda c: [0.0, -0.0, -1.0, 4.0, float(np.pi) * 2, 3.2, float(np.float32(np.pi))]),
+                                                   lambda c: [0.0, -0.0, -1.0, 4.0, float(np.pi) * 2, 3.2,
+                                                              float(np.float32(np.pi))]),
             "fovy", "must lie in (0, pi)", name="rejects_fovy")
 rejects_law("view.perspective", lambda dtype: _bad(_persp_bases(dtype), "aspect",
                                                    lambda c: [0.0, -0.0, -float(c["aspect"])]),
@@ -813,8 +816,8 @@ def _boundary_cases(dtype):
 
 
 def _vp_bases(dtype):
-    rows = [([0.5, -0.25, 0.75], 0, 0, 640, 480), ([-1, 1, 0], -10.5, 3.25, 1, 1), ([0.1, 0.2, -1], 2.0 ** 20, -2.0 ** 20,
-                                                                                  2.0 ** 20, 3)]
+    rows = [([0.5, -0.25, 0.75], 0, 0, 640, 480), ([-1, 1, 0], -10.5, 3.25, 1, 1),
+            ([0.1, 0.2, -1], 2.0 ** 20, -2.0 ** 20, 2.0 ** 20, 3)]
     return [{"ndc": cast(dtype, n), **_named(dtype, ("x", "y", "width", "height"), [r])[0]} for n, *r in rows]
 
 

@@ -23,7 +23,8 @@ from cgconform.spec import transforms as T
 from cgconform.spec.exact import MP, to_fraction, to_mp
 from cgconform.spec.planes import is_unit
 
-from .accuracy import call as _call, grid as _grid, compare as _compare, norm_mp as _norm2, need as _need  # shared helpers
+from .accuracy import (call as _call, grid as _grid, compare as _compare, norm_mp as _norm2,
+                       need as _need)  # shared helpers
 from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import answer_set
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
@@ -534,7 +535,8 @@ def _fm_accuracy(target, c):
     return max(ratio, check_errors([angle], [2 * MP.asin(min(beta, MP.mpf(1)))], "geodesic angle"))
 
 
-answer_set("quat.from_matrix")(lambda ex, dtype: {"equivalence": "sign", "members": [get("quat.from_matrix").oracle(**ex)]})
+answer_set("quat.from_matrix")(lambda ex, dtype: {"equivalence": "sign",
+                                                  "members": [get("quat.from_matrix").oracle(**ex)]})
 nan_law("quat.from_matrix", _fm_cases)
 rejects_law("quat.from_matrix", lambda dtype: st.sampled_from([{"R": R} for R in not_rotations(dtype)]), "R",
             S.ROTATION_RULE)

@@ -1,5 +1,5 @@
-"""Hypothesis strategies that reach, on purpose, where geometry code breaks (DESIGN.md,
-"Inputs that matter"): edge-biased floats (signed zeros, tiny, huge, subnormal), vectors on and
+"""Hypothesis strategies that reach, on purpose, where geometry code breaks (docs/design.md):
+edge-biased floats (signed zeros, tiny, huge, subnormal), vectors on and
 near the coordinate axes and planes, parallel, antiparallel and perpendicular pairs.
 
 Every strategy takes the dtype and yields values exactly representable in it. What they compute
@@ -135,7 +135,8 @@ def pairs(dtype):
     parallel = st.builds(lambda p, s, sign: (p, cast(dtype, p.astype(np.float64) * s * sign)),
                          moderate, pow2, st.sampled_from((1.0, -1.0)))
     nearly = st.builds(
-        lambda p, d, e, sign: (p, cast(dtype, sign * (p.astype(np.float64) + np.array(d) * 2.0 ** -e * np.abs(p).max()))),
+        lambda p, d, e, sign: (p, cast(dtype, sign * (p.astype(np.float64)
+                                                      + np.array(d) * 2.0 ** -e * np.abs(p).max()))),
         moderate, st.lists(floats(dtype, -1.0, 1.0), min_size=3, max_size=3), st.integers(4, 40),
         st.sampled_from((1.0, -1.0)))
     perpendicular = st.builds(lambda a, b, c: (cast(dtype, [a, b, 0.0]), cast(dtype, [-b, a, c])),

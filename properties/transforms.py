@@ -268,7 +268,8 @@ def _scale_invariance(target, c):
     with np.errstate(all="ignore"):
         wP = (P.astype(np.float64) * 2.0 ** k).astype(dt)
     fi = np.finfo(dt)
-    if not np.all(np.isfinite(wP)) or np.any((P != 0) & (np.abs(P) < fi.tiny)) or np.any((wP != 0) & (np.abs(wP) < fi.tiny)):
+    if (not np.all(np.isfinite(wP)) or np.any((P != 0) & (np.abs(P) < fi.tiny))
+            or np.any((wP != 0) & (np.abs(wP) < fi.tiny))):
         raise OutOfDomain("w P over- or underflows")
     if not np.array_equal(exact_of(wP), [x * Fraction(2) ** k for x in exact_of(P)]):
         raise OutOfDomain("w P not exact")
@@ -508,7 +509,8 @@ def _shear_fixes(target, c):
             continue
         col = [H[i][j] for i in range(4)]
         if col != [1 if i == j else 0 for i in range(4)]:
-            raise Violation(f"shear {plane!r} moves e_{j} (a point with coordinate {k} = 0) to {[float(x) for x in col]}")
+            raise Violation(f"shear {plane!r} moves e_{j} (a point with coordinate {k} = 0) "
+                            f"to {[float(x) for x in col]}")
     if H[k] != [1 if j == k else 0 for j in range(4)]:
         raise Violation(f"shear {plane!r} changes coordinate {k}: row {[float(x) for x in H[k]]}")
     if _det3(_block3(H)) != 1:

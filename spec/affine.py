@@ -130,10 +130,12 @@ def _types(op, left, right):
 
 register(Formula(
     id="affine.types",
-    title="Which operations the affine space defines: point - point = vector, point + vector = point, point + point undefined",
+    title="Which operations the affine space defines: point - point = vector, "
+          "point + vector = point, point + point undefined",
     chapter=1,
     section=SEC_AFFINE,
-    statement=r"B - A \in V,\; A + \mathbf{v} \in \mathcal{A},\; \mathbf{u} + \mathbf{v} \in V,\; a\mathbf{v} \in V;\; A + B \text{ undefined}",
+    statement=r"B - A \in V,\; A + \mathbf{v} \in \mathcal{A},\; \mathbf{u} + \mathbf{v} \in V,\; "
+              r"a\mathbf{v} \in V;\; A + B \text{ undefined}",
     inputs=(Arg("op", (), "op", "one of + - * neg"), Arg("left", (), "kind", "point | vector | scalar"),
             Arg("right", (), "kind", "point | vector | scalar | None")),
     output=Output("kind", (), "kind"),
@@ -186,7 +188,8 @@ register(Formula(
     title="Affine combination sum a_i A_i: a point when the weights sum to 1, a vector when they sum to 0",
     chapter=1,
     section="affine combination (affine sum)",
-    statement=r"\sum_i a_i A_i \text{ is defined iff } \sum_i a_i = 1 \text{ (a point) or } \sum_i a_i = 0 \text{ (a vector)}",
+    statement=r"\sum_i a_i A_i \text{ is defined iff } \sum_i a_i = 1 "
+              r"\text{ (a point) or } \sum_i a_i = 0 \text{ (a vector)}",
     inputs=(Arg("weights", ("n",), "weights", "sum within 2n u sum|a_i| of 1 or of 0"),
             Arg("points", ("n", 3), "point")),
     output=Output("combination", (3,), "point_or_vector"),

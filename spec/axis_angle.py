@@ -252,7 +252,8 @@ ACOS_ERRATUM = Erratum(
     why="acos has an infinite derivative at +-1: for nearly parallel (or antiparallel) axes the "
         "rounding of the quotient (u) becomes an angle error of sqrt(2u) ~ 1e-8 in float64 (the "
         "angle 1e-9 comes out 0 or acos(1 - 2^-53) = 1.49e-8), and a quotient that rounds past 1 "
-        "gives NaN. atan2 of the cross and dot products is accurate to a few u at every angle. axis_angle.interpolate:accuracy "
+        "gives NaN. atan2 of the cross and dot products is accurate to a few u at every angle. "
+        "axis_angle.interpolate:accuracy "
         "and :angle_fraction fail the literal version",
     literal="interpolate_seed_acos",
 )
@@ -377,7 +378,8 @@ register(Formula(
     chapter=7,
     section=SEC_AA,
     statement=r"\mathbf{R}(\mathbf{r}) = \mathbf{I} + \frac{\sin\theta}{\theta}[\mathbf{r}]_\times + "
-              r"\frac{2\sin^2(\theta/2)}{\theta^2}[\mathbf{r}]_\times^2,\ \theta = |\mathbf{r}|\ (\mathbf{R}(0) = \mathbf{I})",
+              r"\frac{2\sin^2(\theta/2)}{\theta^2}[\mathbf{r}]_\times^2,\ "
+              r"\theta = |\mathbf{r}|\ (\mathbf{R}(0) = \mathbf{I})",
     inputs=(Arg("r", (3,), "rotation_vector", "any finite vector: its length is the angle"),),
     output=Output("R", (3, 3), "rotation"),
     oracle=_rv_to_matrix,
@@ -415,7 +417,8 @@ register(Formula(
         why="r scaled exactly by a power of two; theta = |r| within 3u (a relative argument error, the "
             "shares theta/2 |sin| and theta/2 |cos|); cos and sin within an ulp (2u); a = r/|r| within 4u; "
             "the product by a_i u: 7u, c = 8. Below |r| = u^(1/4) sin(theta/2)/theta is the series "
-            "1/2 - t^2/48 + t^4/3840 times r (no 0/0; the gradient at 0 is [0; I/2]). Capped at the range where u |t| nears 1 "
+            "1/2 - t^2/48 + t^4/3840 times r (no 0/0; the gradient at 0 is [0; I/2]). "
+            "Capped at the range where u |t| nears 1 "
             "(spec.formula.range_cap: a unit answer is off by at most 1 + |exact_i|)",
         scale=_rv_to_quat_scale,
         cap=lambda **ex: range_cap(_rv_to_quat(**ex)),
@@ -466,7 +469,8 @@ register(Formula(
     chapter=7,
     section=SEC_TUPLE,
     statement=r"\theta = 2\operatorname{atan2}(|\mathbf{v}|, |w|) \in [0, \pi],\ \mathbf{a} = "
-              r"\operatorname{sign}(w)\,\mathbf{v}/|\mathbf{v}|\ (\mathbf{a} = \mathbf{e}_x \text{ for } \mathbf{v} = 0)",
+              r"\operatorname{sign}(w)\,\mathbf{v}/|\mathbf{v}|\ "
+              r"(\mathbf{a} = \mathbf{e}_x \text{ for } \mathbf{v} = 0)",
     inputs=(Arg("q", (4,), "unit_quaternion", f"unit: |(|q| - 1)| <= {C.UNIT_TOL} u"),),
     output=Output("theta_axis", (4,), "axis_angle"),
     oracle=aa_of_quat,
@@ -703,7 +707,8 @@ def _interpolate_cap(a1, theta1, a2, theta2, k, u, eta):
     for i in range(3):
         j, m = (i + 1) % 3, (i + 2) % 3
         axis = sk * (e[j] * A1[m] + e[m] * A1[j])
-        out.append(within_range([axis + (A1[i] + abs(w[i])) * dphi, (A1[i] + abs(w[i])) * (1 + kp) + abs(ak[i])], ak[i]))
+        out.append(within_range([axis + (A1[i] + abs(w[i])) * dphi, (A1[i] + abs(w[i])) * (1 + kp) + abs(ak[i])],
+                                ak[i]))
     return out
 
 
@@ -714,7 +719,8 @@ def _interp_domain(dtype):
 
 register(Formula(
     id="axis_angle.interpolate",
-    title="Interpolating axis and angle separately: A_k = R_B(k phi) A1 about B = A1 x A2, theta_k = (1 - k) theta1 + k theta2",
+    title="Interpolating axis and angle separately: A_k = R_B(k phi) A1 about B = A1 x A2, "
+          "theta_k = (1 - k) theta1 + k theta2",
     chapter=7,
     section=SEC_INTERP,
     statement=r"\mathbf{B} = \frac{\mathbf{A}_1 \times \mathbf{A}_2}{|\mathbf{A}_1 \times \mathbf{A}_2|},\ "
@@ -743,7 +749,8 @@ register(Formula(
             "|A1| / |A2| A2 (within 3u; then the same function as the oracle's for any lengths), the weights "
             "(1 - k) s1, s1 = sinc((1 - k) phi) / sinc phi and k s2, s2 = sinc(k phi) / sinc phi (the series 1 - "
             "x^2/6 + x^4/120 below x^2 = sqrt(u)): weights <= 1 within 6u + u k phi, two products and a sum 3u, "
-            "A2'_i = cos phi A1_i + sin phi w_i so |A2'_i| <= |A1_i| + |w_i|: inside the same scale. It is smooth at A1 = A2 (the "
+            "A2'_i = cos phi A1_i + sin phi w_i so |A2'_i| <= |A1_i| + |w_i|: inside the same scale. "
+            "It is smooth at A1 = A2 (the "
             "rotation form takes its axis from B, undefined there), and written A1 + k s2 (A2' - A1) + m A1 (m the "
             "weights' sum - 1 as (1 - k)(s1 - 1) + k (s2 - 1)) exactly A1 at k = 0 and for parallel axes. "
             "Ceiling (_interpolate_cap): B's error componentwise, each c_k within c (u T_k + eta), through "
@@ -853,7 +860,8 @@ register(Formula(
     chapter=7,
     section=SEC_AA,
     statement=r"\mathbf{R} = \text{axis\_angle.to\_matrix}\left(\frac{\mathbf{a}\times\mathbf{b}}{|\mathbf{a}"
-              r"\times\mathbf{b}|}, \operatorname{atan2}(|\mathbf{a}\times\mathbf{b}|, \mathbf{a}\cdot\mathbf{b})\right)",
+              r"\times\mathbf{b}|}, "
+              r"\operatorname{atan2}(|\mathbf{a}\times\mathbf{b}|, \mathbf{a}\cdot\mathbf{b})\right)",
     inputs=(Arg("a", (3,), "vector", "nonzero, any length"), Arg("b", (3,), "vector", "nonzero, any length")),
     output=Output("R", (3, 3), "rotation"),
     oracle=_align,

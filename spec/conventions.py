@@ -1,4 +1,4 @@
-"""The spec's canonical conventions (DESIGN.md), stated once. Adapters convert to these."""
+"""The spec's canonical conventions (docs/design.md, "Conventions"), stated once. Adapters convert to these."""
 
 COLUMN_VECTORS = "column vectors, p' = M @ p; right-handed coordinates"
 AFFINE_TYPES = "points [x, y, z] and vectors (x, y, z) are distinct types; point + point is undefined"

@@ -102,7 +102,8 @@ def _unary(name, mp_fn, odd, domain=None, at_inf=None):
 
     def f(x, dtype=None):
         dt = _dtype(x, dtype)
-        return _scalar_or_array(x, _elementwise(lambda v: _memo((name, v, math.copysign(1.0, v), dt.char), lambda: one(v, dt)), dt, x))
+        return _scalar_or_array(x, _elementwise(lambda v: _memo((name, v, math.copysign(1.0, v), dt.char),
+                                                                lambda: one(v, dt)), dt, x))
 
     f.__name__ = f.__qualname__ = name
     f.__doc__ = f"{name}(x), correctly rounded to the dtype"
@@ -144,7 +145,8 @@ def atan2(y, x, dtype=None):
     """atan2(y, x), correctly rounded, with C99's signed zeros (atan2(-0, -1) = -pi)."""
     dt = _dtype(y, dtype)
     return _scalar_or_array(y if np.ndim(y) >= np.ndim(x) else x,
-                            _elementwise(lambda a, b: _memo(("atan2", a, b, math.copysign(1.0, a), math.copysign(1.0, b), dt.char),
+                            _elementwise(lambda a, b: _memo(("atan2", a, b, math.copysign(1.0, a),
+                                                             math.copysign(1.0, b), dt.char),
                                                                lambda: _atan2_one(a, b, dt)), dt, y, x))
 
 

@@ -1,4 +1,4 @@
-"""The one place where cgconform's errors are defined (DESIGN.md, "Bad input")."""
+"""The one place where cgconform's errors are defined (docs/design.md, "Bad-input policy")."""
 
 
 class DomainError(ValueError):

@@ -334,7 +334,8 @@ register(Formula(
     chapter=2,
     section="the vector product (cross product)",
     statement=r"\mathbf{P}\times\mathbf{Q} = (P_yQ_z - P_zQ_y,\ -(P_xQ_z - P_zQ_x),\ P_xQ_y - P_yQ_x) = "
-              r"\begin{vmatrix} \mathbf{i} & \mathbf{j} & \mathbf{k} \\ P_x & P_y & P_z \\ Q_x & Q_y & Q_z \end{vmatrix}",
+              r"\begin{vmatrix} \mathbf{i} & \mathbf{j} & \mathbf{k} \\ "
+              r"P_x & P_y & P_z \\ Q_x & Q_y & Q_z \end{vmatrix}",
     inputs=(Arg("P", (3,), "vector"), Arg("Q", (3,), "vector")),
     output=Output("R", (3,), "vector"),
     oracle=_cross,

@@ -33,7 +33,8 @@ from .transforms import AXES, matmul, rotation3
 
 SEC_FIXED = "Fixed Angle Representation: P' = R_z(90) R_y(45) R_x(10) P"
 SEC_EULER = "Euler Angle Representation; Euler Angles vs. Fixed Angles; the 12 sequences"
-SEC_REVERSE = "Euler Angle rotations about moving axes written in reverse order are the same as the fixed axis rotations"
+SEC_REVERSE = ("Euler Angle rotations about moving axes written in reverse order "
+               "are the same as the fixed axis rotations")
 SEC_MATRIX = "Euler Angles to Matrix Conversion"
 SEC_LOCK = "Gimbal Lock"
 SEC_INTERP = "Fixed Angles in Interpolation"
@@ -49,7 +50,8 @@ SEQ_RULE = ("must be one of the 24 sequences: three of x, y, z with no axis righ
 EULER_CONVENTION = ("upper case intrinsic (moving axes): 'XYZ' (a, b, c) = R_x(a) R_y(b) R_z(c); lower case "
                     "extrinsic (fixed axes): 'xyz' (a, b, c) = R_z(c) R_y(b) R_x(a), the first angle applied first")
 RANGES = ("canonical ranges: Tait-Bryan middle angle in [-pi/2, pi/2], proper Euler middle in [0, pi], outer "
-          "angles in (-pi, pi]; in gimbal lock the third angle is 0 and the middle one the lock angle. On floats the ends are the dtype's "
+          "angles in (-pi, pi]; in gimbal lock the third angle is 0 and the middle one the lock angle. "
+          "On floats the ends are the dtype's "
           "roundings fl(pi/2) and fl(pi) (float32's exceed pi/2 and pi), and -fl(pi) is excluded: a turn by "
           "+-pi is given as +fl(pi); a zero angle may be -0.0")
 
@@ -402,7 +404,8 @@ TO_MATRIX_WHY = ("impl multiplies chapter 4's three elementary rotations (cos an
                  "sum_k 2u |R_0| .. S_k .. |R_2| (the scale: one factor's S_k at a time; the product S_0 S_1 S_2 "
                  "would multiply the argument shares), and each product's dot products (three terms) gamma_3 ~ "
                  "3u of |A||B|: 6u |R_0||R_1||R_2| more, <= 2u of the scale. c = 13 covers 12u with room for "
-                 "second-order terms, and the few underflowing products (eta / 2 each, weighted by entries <= 1). Capped where u |t| nears 1 by "
+                 "second-order terms, and the few underflowing products (eta / 2 each, weighted by entries <= 1). "
+                 "Capped where u |t| nears 1 by "
                  "each factor's error bounded by its own range (_to_matrix_cap), or the entry's range (spec.formula."
                  "range_cap: a unit answer is off by at most 1 + |exact_i|)")
 
@@ -514,8 +517,10 @@ register(Formula(
 TO_QUAT_WHY = ("impl forms the three half-angle quaternions [cos(t/2), sin(t/2) e_axis] (quat.from_axis_angle's "
                "analysis: within 3u of its scale per component) and multiplies them in the product's order with "
                "Hamilton's product. First order 3u of T = sum_k |q_0| x .. scale_k .. x |q_2| (one factor's "
-               "scale at a time, _mul_scale twice; T >= 3 |q_0| x |q_1| x |q_2|); the first product of two axis quaternions has one nonzero "
-               "term per component (exact but for one rounding, u), the second two (gamma_2, 2u): 12u, c = 13. Capped at the range where u |t| nears 1 "
+               "scale at a time, _mul_scale twice; T >= 3 |q_0| x |q_1| x |q_2|); "
+               "the first product of two axis quaternions has one nonzero "
+               "term per component (exact but for one rounding, u), the second two (gamma_2, 2u): 12u, c = 13. "
+               "Capped at the range where u |t| nears 1 "
                "(spec.formula.range_cap: a unit answer is off by at most 1 + |exact_i|)")
 
 register(Formula(
@@ -553,7 +558,8 @@ FROM_WHY = ("Per angle, absolute. The matrix read: quat.from_matrix's Newton-Sch
             "|F|; a unit vector's elevation moves by at most |its perturbation|_2 <= sqrt(3) 10u, atan2 and "
             "hypot add 2u: kappa 1 and 19u; in the lock branch b is the lock angle, off the exact b by the exact "
             "s <= LOCK_TOL u + sqrt 2 x 10u (the computed s is a hypot of two entries within 10u each) plus "
-            "the lock angle's rounding: 16u + 14.2u + 0.5u < 31u, so c = 32 holds there too. The first angle is atan2 of two entries of size s (|cos b| "
+            "the lock angle's rounding: 16u + 14.2u + 0.5u < 31u, so c = 32 holds there too. "
+            "The first angle is atan2 of two entries of size s (|cos b| "
             "Tait-Bryan, |sin b| proper) within 10u each: sqrt(2) 10u / s + u; the third is read from the row "
             "m = cos a P_j + eps sin a P_k, consistent with the computed a, so it takes over a's error (times "
             "|sin b| <= 1) plus m's own (2 sqrt(2) 10u): scale 1 + 1/s, 14u / s + 30u < 32 (1 + 1/s) u. c = 32")
@@ -561,7 +567,8 @@ GEO_C = 100  # the rebuilt rotation's geodesic angle from the exact one, in u: s
 # the first angle at an exact lock (euler.*:lock_convention), in u: atan2 of column j's unit-size pair
 LOCK_FIRST_C = 20
 LOCK_FIRST_WHY = ("At the lock the first angle is atan2(eps P_kj, P_jj) (for the extrinsic orders, whose lock zeroes "
-                  "the intrinsic first angle, atan2 of two entries of row j: the same bound), a pair of size sqrt(1 - P_ij^2) ~ 1 whose "
+                  "the intrinsic first angle, atan2 of two entries of row j: the same bound), "
+                  "a pair of size sqrt(1 - P_ij^2) ~ 1 whose "
                   "entries are within 10u each of the exact rotation's: it turns by at most sqrt 2 x 10u, and "
                   "atan2 rounds an angle <= pi by <= 4u: 18.2u, LOCK_FIRST_C = 20 (against the exact rotation's "
                   "lock reading, spec.euler.angles_of with lock_below = its s, s <= u)")
@@ -599,7 +606,8 @@ FROM_NOTES = ("The answer is a set near and at the gimbal lock: the laws compare
               "R(q) / (q . q)), the middle and third angles' are 0 (constants there: the lock angle and 0; the "
               "hypot's sqrt is guarded at exactly 0, where its gradient is taken as 0, never NaN); the unused "
               "branches are fed safe values, so no NaN leaks through where(). Tested in tests/test_euler.py "
-              "(from_matrix and from_quat; to_matrix and to_quat everywhere), on jax and torch alike. The rotation bound: " + GEO_WHY[0].lower() + GEO_WHY[1:] + ".")
+              "(from_matrix and from_quat; to_matrix and to_quat everywhere), on jax and torch alike. "
+              "The rotation bound: " + GEO_WHY[0].lower() + GEO_WHY[1:] + ".")
 
 register(Formula(
     id="euler.from_matrix",

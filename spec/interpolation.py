@@ -23,7 +23,8 @@ from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register
 from .planes import is_unit, unit_rule
 from .quaternions import QUAT_CONVENTION
 
-SEC_SLERP = "Spherical Linear Interpolation (slerp): slerp(q1, q2, u) = sin((1-u) theta)/sin(theta) q1 + sin(u theta)/sin(theta) q2"
+SEC_SLERP = ("Spherical Linear Interpolation (slerp): slerp(q1, q2, u) = "
+             "sin((1-u) theta)/sin(theta) q1 + sin(u theta)/sin(theta) q2")
 SEC_SHORT = "Spherical Linear Interpolation (slerp): Slerp can go the LONG way! Have to go the short way q1 . q2 > 0"
 SEC_BEZ = "Bezier Interpolation in Euclidean Space: P(u) = [u^3 u^2 u 1] M [p0 p1 p2 p3]^T"
 SEC_CASTELJAU = "De Casteljau Construction of Bezier Curve: constructing Bezier curve by multiple linear interpolation"
@@ -152,8 +153,10 @@ register(Formula(
     title="Spherical linear interpolation of unit quaternions along the shorter arc",
     chapter=9,
     section=SEC_SLERP,
-    statement=r"\mathrm{slerp}(q_1, q_2, u) = \frac{\sin(1-u)\theta}{\sin\theta} q_1 + \frac{\sin u\theta}{\sin\theta} q_2', "
-              r"\ q_2' = -q_2 \text{ if } q_1\cdot q_2 < 0, \text{ else } q_2,\ \theta = 2\,\mathrm{atan2}(\|q_1 - q_2'\|, \|q_1 + q_2'\|)",
+    statement=r"\mathrm{slerp}(q_1, q_2, u) = \frac{\sin(1-u)\theta}{\sin\theta} q_1 + "
+              r"\frac{\sin u\theta}{\sin\theta} q_2', "
+              r"\ q_2' = -q_2 \text{ if } q_1\cdot q_2 < 0, \text{ else } q_2,\ "
+              r"\theta = 2\,\mathrm{atan2}(\|q_1 - q_2'\|, \|q_1 + q_2'\|)",
     inputs=(Arg("q1", (4,), "unit_quaternion", f"unit: |(|q1| - 1)| <= {C.UNIT_TOL} u"),
             Arg("q2", (4,), "unit_quaternion", f"unit: |(|q2| - 1)| <= {C.UNIT_TOL} u"),
             Arg("u", (), "parameter", "u in [0, 1]")),
@@ -400,8 +403,10 @@ register(Formula(
             "bezier.derivative:c1 checks the midpoint condition",
     ),),
     examples=(
-        Example({"points": [[0, 0, 0], [1, 2, 0], [3, 2, 0], [4, 0, 0]], "u": 0}, [3, 6, 0], "seed: P'(0) = 3(p1 - p0)"),
-        Example({"points": [[0, 0, 0], [1, 2, 0], [3, 2, 0], [4, 0, 0]], "u": 1}, [3, -6, 0], "seed: P'(1) = 3(p3 - p2)"),
+        Example({"points": [[0, 0, 0], [1, 2, 0], [3, 2, 0], [4, 0, 0]], "u": 0}, [3, 6, 0],
+                "seed: P'(0) = 3(p1 - p0)"),
+        Example({"points": [[0, 0, 0], [1, 2, 0], [3, 2, 0], [4, 0, 0]], "u": 1}, [3, -6, 0],
+                "seed: P'(1) = 3(p3 - p2)"),
     ),
     notes="Colinearity: two segments (p0..p3) and (q0..q3) with p3 = q0 and p2, p3, q1 collinear with p3 "
           "the midpoint of p2 and q1 have P'(1) = Q'(0) (C1; the seed's 'colinearity ... guarantees the 1st "
@@ -531,7 +536,8 @@ def _full_scale(q_prev, q, q_next):
 def _controls_scale(q_prev, q, q_next):
     """Bounds on the two rows (2-norm, the same for the four components), in units of u (c = 1.05 covers
     the second-order terms): slerp(q, abar, 1/3)'s own |scale|_2, plus abar's error |sa|_2 times the
-    slerp's Lipschitz constant in its second input (slerp_lipschitz, below 1 at u = 1/3), plus theta / 3 for the rounding of 1/3 to the dtype
+    slerp's Lipschitz constant in its second input (slerp_lipschitz, below 1 at u = 1/3), plus theta / 3 for the
+    rounding of 1/3 to the dtype
     (|d slerp / du| = theta, |fl(1/3) - 1/3| <= u / 3); the same for b."""
     a, b = _controls_full(q_prev, q, q_next)
     sa, sb = _full_scale(q_prev, q, q_next)

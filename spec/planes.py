@@ -194,7 +194,8 @@ register(Formula(
     notes="The computed residual of a point exactly on the plane is rarely exactly 0, so the test is "
           "|(X - A) . n| <= 6 (u sum|d_i n_i| + m tiny), d = X - A, m = max|d_i|, tiny the smallest "
           "normal (impl evaluates it on d scaled exactly by a power of two to max component in [1, 2), "
-          "so that tiny and huge offsets neither underflow nor overflow). Exactly on the plane (X = A included) is always "
+          "so that tiny and huge offsets neither underflow nor overflow). "
+          "Exactly on the plane (X = A included) is always "
           "True; beyond twice the tolerance always False; in between either answer is right. "
           "Non-finite input raises: a yes/no answer has no NaN to give.",
 ))
@@ -388,7 +389,8 @@ register(Formula(
     section=SEC_MIRROR,
     statement=r"\mathbf{v}_\parallel = \mathbf{n}(\mathbf{n}\cdot\mathbf{v}),\ "
               r"\mathbf{v}_\perp = \mathbf{v} - \mathbf{v}_\parallel,\ "
-              r"\mathbf{v}_{mirror} = \mathbf{v}_\parallel - \mathbf{v}_\perp = 2(\mathbf{n}\cdot\mathbf{v})\mathbf{n} - \mathbf{v}",
+              r"\mathbf{v}_{mirror} = \mathbf{v}_\parallel - \mathbf{v}_\perp = "
+              r"2(\mathbf{n}\cdot\mathbf{v})\mathbf{n} - \mathbf{v}",
     inputs=(Arg("v", (3,), "vector"), Arg("n", (3,), "unit_vector", f"unit: |(|n| - 1)| <= {C.UNIT_TOL} u")),
     output=Output("mirror", (3,), "vector"),
     oracle=_mirror,
@@ -420,7 +422,8 @@ register(Formula(
     title="Reflection of a vector in the plane with unit normal n: v - 2(n . v) n = v_perp - v_par",
     chapter=3,
     section=SEC_MIRROR,
-    statement=r"\mathbf{v}' = \mathbf{v} - 2(\mathbf{n}\cdot\mathbf{v})\mathbf{n} = \mathbf{v}_\perp - \mathbf{v}_\parallel",
+    statement=r"\mathbf{v}' = \mathbf{v} - 2(\mathbf{n}\cdot\mathbf{v})\mathbf{n} = "
+              r"\mathbf{v}_\perp - \mathbf{v}_\parallel",
     inputs=(Arg("v", (3,), "vector"), Arg("n", (3,), "unit_vector", f"unit: |(|n| - 1)| <= {C.UNIT_TOL} u")),
     output=Output("reflection", (3,), "vector"),
     oracle=_reflect,

@@ -237,7 +237,8 @@ register(Formula(
                   r"backward-stable share of cos and sin (exact for an argument within u of theta/2)",
         why="theta/2 is exact (a halving; below the smallest normal it rounds by eta / 2, which the sine "
             "passes on with a factor |a_i| <= 1); cos and sin within an ulp each (2u |x|) plus the share "
-            "|theta/2| |derivative| u of an argument reduced modulo pi/2; the product by a_i adds u: c = 3. Capped at the range where u |t| nears 1 "
+            "|theta/2| |derivative| u of an argument reduced modulo pi/2; the product by a_i adds u: c = 3. "
+            "Capped at the range where u |t| nears 1 "
             "(spec.formula.range_cap: a unit answer is off by at most 1 + |exact_i|)",
         scale=_from_axis_angle_scale,
         cap=lambda **ex: range_cap(_from_axis_angle(**ex)),
@@ -365,7 +366,8 @@ register(Formula(
     oracle=_to_matrix,
     tolerance=Tolerance(
         c=3.0,
-        condition=r"kappa_{ii} = (|R_{ii}| + |1 - R_{ii}|) / |R_{ii}|; kappa_{ij} = 2(|q_a q_b| + |q_c q_d|) / |R_{ij}|",
+        condition=r"kappa_{ii} = (|R_{ii}| + |1 - R_{ii}|) / |R_{ii}|; "
+                  r"kappa_{ij} = 2(|q_a q_b| + |q_c q_d|) / |R_{ij}|",
         why="a diagonal entry is 1 - 2(y^2 + z^2): two squares and a sum (gamma_2 of y^2 + z^2, doubled "
             "exactly) and the subtraction's rounding (u |R_ii|); an off-diagonal one is 2(q_a q_b -+ q_c q_d): "
             "gamma_2 of the two products' magnitudes. c = 3 covers gamma_2 (2u (1 + 2u)) with a whole u to "
@@ -378,7 +380,8 @@ register(Formula(
     errata=(Erratum(
         key="seed-quat-matrix-transposed",
         seed_says="Quaternion to Matrix: [[1 - 2q2^2 - 2q3^2, 2q1q2 + 2q0q3, 2q1q3 - 2q0q2], "
-                  "[2q1q2 - 2q0q3, 1 - 2q1^2 - 2q3^2, 2q2q3 + 2q0q1], [2q1q3 + 2q0q2, 2q2q3 - 2q0q1, 1 - 2q1^2 - 2q2^2]]",
+                  "[2q1q2 - 2q0q3, 1 - 2q1^2 - 2q3^2, 2q2q3 + 2q0q1], "
+                  "[2q1q3 + 2q0q2, 2q2q3 - 2q0q1, 1 - 2q1^2 - 2q2^2]]",
         correct="with column vectors (p' = R p, as the seed's own rotation matrices) and v' = q v q^-1, R is "
                 "the transpose: [[1 - 2y^2 - 2z^2, 2xy - 2wz, 2xz + 2wy], [2xy + 2wz, 1 - 2x^2 - 2z^2, "
                 "2yz - 2wx], [2xz - 2wy, 2yz + 2wx, 1 - 2x^2 - 2y^2]]. The seed's matrix is R(q)^T = R(q*), "

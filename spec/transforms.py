@@ -166,7 +166,8 @@ register(Formula(
     title="Composition M = M1 M2 (apply M2 first): P' = M1 M2 ... P",
     chapter=4,
     section=SEC_COMPOSE,
-    statement=r"\mathbf{M} = \mathbf{M}_1\mathbf{M}_2, \quad \mathbf{P}' = \mathbf{M}\mathbf{P} = \mathbf{M}_1(\mathbf{M}_2\mathbf{P})",
+    statement=r"\mathbf{M} = \mathbf{M}_1\mathbf{M}_2, \quad "
+              r"\mathbf{P}' = \mathbf{M}\mathbf{P} = \mathbf{M}_1(\mathbf{M}_2\mathbf{P})",
     inputs=(Arg("A", (4, 4), "matrix"), Arg("B", (4, 4), "matrix")),
     output=Output("M", (4, 4), "matrix"),
     oracle=lambda A, B: matmul(A, B),
@@ -504,7 +505,9 @@ register(Formula(
     title="Rotation about the origin in the plane by theta: x' = x cos - y sin, y' = x sin + y cos",
     chapter=4,
     section=SEC_ROTATION_2D,
-    statement=r"\begin{bmatrix} x' \\ y' \end{bmatrix} = \begin{bmatrix} \cos\theta & -\sin\theta \\ \sin\theta & \cos\theta \end{bmatrix} \begin{bmatrix} x \\ y \end{bmatrix}",
+    statement=r"\begin{bmatrix} x' \\ y' \end{bmatrix} = "
+              r"\begin{bmatrix} \cos\theta & -\sin\theta \\ \sin\theta & \cos\theta \end{bmatrix} "
+              r"\begin{bmatrix} x \\ y \end{bmatrix}",
     inputs=(Arg("angle", (), "angle", "any finite angle, in radians"),),
     output=Output("R", (2, 2), "rotation"),
     oracle=_rotation_2d,

@@ -465,7 +465,8 @@ def test_cross_axis_error_sees_signs_and_zeros():
     """The box of a x b's rounding: a component whose products are exact zeros cannot move, a sign the
     error cannot flip stays (B_z = -1 exactly though |dc| / n = 0.68), and a box holding 0 frees all."""
     u, eta = MP.mpf(2) ** -24, MP.mpf(2) ** -149
-    a1, a2 = [MP.mpf(1.0000006031574138e-11), MP.mpf(1), MP.mpf(0)], [MP.mpf(-1.0000002562127186e-11), MP.mpf(-1), MP.mpf(0)]
+    a1, a2 = ([MP.mpf(1.0000006031574138e-11), MP.mpf(1), MP.mpf(0)],
+              [MP.mpf(-1.0000002562127186e-11), MP.mpf(-1), MP.mpf(0)])
     c = [a1[1] * a2[2] - a1[2] * a2[1], a1[2] * a2[0] - a1[0] * a2[2], a1[0] * a2[1] - a1[1] * a2[0]]
     n = MP.sqrt(sum(x * x for x in c))
     e, G = S.cross_axis_error(a1, a2, n, [x / n for x in c], u, eta, 2)

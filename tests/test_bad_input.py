@@ -69,7 +69,8 @@ def under_jit(fn, kwargs) -> np.ndarray:
 # (function, kwargs, argument named, words of the rule)
 BAD = [
     (I.affine_combination, dict(weights=[1.0, 1.0], points=[[0, 0, 0], [1, 1, 1]]), "weights", "sum to 1"),
-    (I.affine_combination, dict(weights=[0.5, 0.5], points=[[0, 0, 0], [1, 1, 1], [2, 2, 2]]), "weights", "one weight per point"),
+    (I.affine_combination, dict(weights=[0.5, 0.5], points=[[0, 0, 0], [1, 1, 1], [2, 2, 2]]), "weights",
+     "one weight per point"),
     (I.interpolate, dict(A=[0, 0, 0], B=[1, 1, 1], t=1.5), "t", "[0, 1]"),
     (I.interpolate, dict(A=[0, 0, 0], B=[1, 1, 1], t=-0.25), "t", "[0, 1]"),
     (I.normalize, dict(P=[0.0, -0.0, 0.0]), "P", "nonzero"),

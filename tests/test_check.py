@@ -44,7 +44,8 @@ def test_user_target_by_import_path_fails_with_replay(tmp_path):
     failed = [x for x in t["results"] if x["status"] == "fail"]
     assert failed and all(x["counterexample"] and x["replay"] for x in failed)
     assert "--target tests.targets:UserNorm" in failed[0]["replay"]
-    replay = subprocess.run(failed[0]["replay"].replace("cgconform", f"{sys.executable} -m cgconform.crosscheck.cli", 1),
+    replay = subprocess.run(failed[0]["replay"].replace("cgconform", f"{sys.executable} -m cgconform.crosscheck.cli",
+                                                        1),
                             shell=True, capture_output=True, text=True, cwd=REPO, executable="/bin/bash")
     assert replay.returncode == 1 and replay.stdout.startswith("FAIL"), replay.stdout + replay.stderr
 

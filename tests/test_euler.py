@@ -461,7 +461,8 @@ def test_to_matrix_bound_keeps_entries_a_lost_angle_barely_moves():
 
     angles = [3.0, -6.976723334974914e+16, 3.0]
     ex = {"angles": [Fraction(x) for x in angles], "seq": "XZX"}
-    bound = np.array([float(x) for x in component_bounds(get("euler.to_matrix"), ex, np.dtype(np.float64))]).reshape(3, 3)
+    bound = np.array([float(x) for x in component_bounds(get("euler.to_matrix"), ex,
+                                                          np.dtype(np.float64))]).reshape(3, 3)
     assert bound[2, 2] < 0.05 and bound[0, 0] > 1, bound
     exact = np.array([[float(x) for x in row] for row in S._to_matrix(**ex)])
     got = I.euler_to_matrix(np.array(angles), "XZX")

@@ -52,7 +52,8 @@ def test_wheel_holds_only_the_cgconform_namespace(wheel):
 
 def test_the_installed_wheel_runs_its_commands(wheel, tmp_path):
     """Installed with the pinned constraints into a fresh venv (with torch, which the gradient laws'
-    planted bugs run on) and run outside the checkout, the package has what its commands use: `spec coverage` finds and runs the planted bugs (complete),
+    planted bugs run on) and run outside the checkout, the package has what its commands use: `spec coverage` finds
+    and runs the planted bugs (complete),
     `vectors check` finds the vectors (its own, in site-packages), `check` runs a law; nothing
     imports the checkout or its tests."""
     venv = tmp_path / "venv"

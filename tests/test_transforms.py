@@ -68,7 +68,8 @@ def test_bad_values_raise_naming_the_argument(fn, kwargs, argument, words):
 JIT_NAN = [b for b in BAD if b[0] not in (I.symmetry, I.shear)]
 
 
-@pytest.mark.parametrize("fn,kwargs,argument,words", JIT_NAN, ids=[f"{b[0].__name__}-{i}" for i, b in enumerate(JIT_NAN)])
+@pytest.mark.parametrize("fn,kwargs,argument,words", JIT_NAN,
+                         ids=[f"{b[0].__name__}-{i}" for i, b in enumerate(JIT_NAN)])
 def test_bad_values_give_nan_under_jit(fn, kwargs, argument, words):
     jax = pytest.importorskip("jax")
     import jax.numpy as jnp

@@ -74,16 +74,19 @@ def test_check_judges_each_variant_as_its_own_target_and_its_replay_reproduces(t
     assert base["variants"] == {"batched": ["quat.to_matrix"], "right": ["quat.to_matrix"]}
     assert batched["variant_of"] == right["variant_of"] == "planted-variants" and batched["version"] == "0.1"
     by_law = {x["law"]: x for x in base["results"]}
-    assert by_law["quat.to_matrix:batches"]["status"] == "pass" and by_law["quat.to_matrix:accuracy"]["status"] == "pass"
+    assert (by_law["quat.to_matrix:batches"]["status"] == "pass"
+            and by_law["quat.to_matrix:accuracy"]["status"] == "pass")
     assert all(x["status"] in ("pass", "skip") for x in base["results"] + right["results"])
     failed = [x for x in batched["results"] if x["status"] == "fail"]
     assert [x["law"] for x in failed] == ["quat.to_matrix:batches"]
     assert all(x["target"] == "planted-variants[batched]" for x in batched["results"])
     assert "planted-variants[batched]" in r.stdout  # the table's column
     assert f"--target '{PLANTED}[batched]'" in failed[0]["replay"]
-    replay = subprocess.run(failed[0]["replay"].replace("cgconform", f"{sys.executable} -m cgconform.crosscheck.cli", 1),
+    replay = subprocess.run(failed[0]["replay"].replace("cgconform", f"{sys.executable} -m cgconform.crosscheck.cli",
+                                                        1),
                             shell=True, capture_output=True, text=True, cwd=REPO, executable="/bin/bash")
-    assert replay.returncode == 1 and replay.stdout.startswith("FAIL quat.to_matrix:batches on planted-variants[batched]"), \
+    assert replay.returncode == 1 and replay.stdout.startswith(
+        "FAIL quat.to_matrix:batches on planted-variants[batched]"), \
         replay.stdout + replay.stderr
     # the same case on the base passes: the failure is the variant's
     base_replay = failed[0]["replay"].replace(f"'{PLANTED}[batched]'", PLANTED)
@@ -99,7 +102,8 @@ def test_a_variant_named_alone_and_the_base_alone(tmp_path):
     r = cg("check", "--target", PLANTED + "[batched]", "--id", "quat.to_matrix", "--profile", "quick",
            "--json", str(tmp_path / "v.json"))
     assert r.returncode == 1, r.stdout + r.stderr
-    assert [t["name"] for t in json.loads((tmp_path / "v.json").read_text())["targets"]] == ["planted-variants[batched]"]
+    assert ([t["name"] for t in json.loads((tmp_path / "v.json").read_text())["targets"]]
+            == ["planted-variants[batched]"])
     r = cg("check", "--target", PLANTED, "--id", "quat.to_matrix", "--profile", "quick",
            "--json", str(tmp_path / "b.json"))
     assert r.returncode == 0, r.stdout + r.stderr
@@ -146,7 +150,8 @@ def test_pytransform3d_registers_its_batched_api():
     base = make_target("pytransform3d")
     q = np.array([[0.5, 0.5, 0.5, 0.5], [0.0, 0.6, 0.0, 0.8]])
     for fid in ("quat.to_matrix", "quat.conjugate"):
-        assert np.allclose(t.call(fid, q=q), base.call(fid, q=q)) and t.call(fid, q=q[0]).shape == base.call(fid, q=q[0]).shape
+        assert (np.allclose(t.call(fid, q=q), base.call(fid, q=q))
+                and t.call(fid, q=q[0]).shape == base.call(fid, q=q[0]).shape)
     # the spec's broadcast, given to a batch function that takes batches of one shape only
     assert t.call("quat.mul", p=np.ones((2, 1, 4)), q=np.ones((3, 4))).shape == (2, 3, 4)
     assert t.call("axis_angle.to_matrix", axis=np.array([1.0, 0, 0]), angle=np.array(0.5)).shape == (3, 3)

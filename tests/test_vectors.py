@@ -142,7 +142,8 @@ def memo_dir(tmp_path_factory):
 def test_committed_vectors_equal_a_fresh_export(tmp_path, fid, memo_dir):
     V.export(tmp_path, [fid], memo_dir=memo_dir)
     assert (tmp_path / f"{fid}.json").read_bytes() == (VEC / f"{fid}.json").read_bytes(), (
-        f"vectors/{fid}.json is not what the spec and oracle give now: run `cgconform vectors export` and review the diff")
+        f"vectors/{fid}.json is not what the spec and oracle give now: "
+        "run `cgconform vectors export` and review the diff")
 
 
 def lower_cpus() -> dict:
@@ -185,7 +186,8 @@ def test_this_machine_can_stand_in_for_lesser_cpus():
     if platform.machine() not in ("x86_64", "AMD64"):
         pytest.skip(f"numpy's levels on {platform.machine()} are not mapped to other libraries' settings here")
     if not LOWER_CPUS and os.environ.get("NPY_DISABLE_CPU_FEATURES"):
-        pytest.skip(f"this run is a lesser CPU already (NPY_DISABLE_CPU_FEATURES={os.environ['NPY_DISABLE_CPU_FEATURES']}):"
+        pytest.skip("this run is a lesser CPU already "
+                    f"(NPY_DISABLE_CPU_FEATURES={os.environ['NPY_DISABLE_CPU_FEATURES']}):"
                     " its own per-ID exports above are the comparison, and there is no level below it")
     assert LOWER_CPUS and "baseline" in LOWER_CPUS, LOWER_CPUS
 
@@ -393,7 +395,8 @@ def test_known_deviations_accept_only_what_they_list(tmp_path):
     assert cli("vectors", "check", "--target", target, *sel, "--known", known, "--quiet").returncode == 1
     # the same file format gates `cgconform check` (by law and dtype): list what fails, then it passes
     first = tmp_path / "first.json"
-    args = ["check", "--target", target, "--id", "quat.to_matrix", "--dtype", "float64", "--profile", "quick", "--quiet"]
+    args = ["check", "--target", target, "--id", "quat.to_matrix", "--dtype", "float64", "--profile", "quick",
+            "--quiet"]
     assert cli(*args, "--json", first).returncode == 1
     laws = sorted({x["law"] for x in json.loads(first.read_text())["targets"][0]["results"] if x["status"] == "fail"})
     known.write_text(json.dumps({"deviations": [{"law": l, "dtype": "float64", "reason": "documented"} for l in laws]}))
@@ -444,7 +447,8 @@ def test_the_exact_part_uses_no_platform_arithmetic():
 def test_the_lint_sees_platform_arithmetic(tmp_path):
     """The lint above can fail: it finds each kind of call it forbids."""
     p = tmp_path / "probe.py"
-    p.write_text("import math\nimport numpy as np\nx = np.arccos(0.5) + math.sin(1.0)\ny = A @ B\nz = np.linalg.norm(v)\n"
+    p.write_text("import math\nimport numpy as np\nx = np.arccos(0.5) + math.sin(1.0)\n"
+                 "y = A @ B\nz = np.linalg.norm(v)\n"
                  "w = np.sqrt(2.0) + math.sqrt(2.0)\n")
     hits = _platform_arithmetic(p)
     assert [h.split(": ", 1)[1] for h in hits] == ["np.arccos", "math.sin", "@ (BLAS)", "np.linalg"]
@@ -546,7 +550,8 @@ def _loose_axis_tests(dtype, wrong):
             if g["dtype"] == dtype and t["result"] != "invalid" and "Antiparallel" in t["flags"]:
                 bare = {k: v for k, v in t.items() if k not in ("trace", "traceTolerance")}
                 try:
-                    V.judge(f, bare, np.asarray(wrong(np.asarray(t["expected"], dtype=float).tolist()), dtype=dtype), dtype)
+                    V.judge(f, bare, np.asarray(wrong(np.asarray(t["expected"], dtype=float).tolist()), dtype=dtype),
+                            dtype)
                 except AssertionError:
                     continue
                 out.append((t, bare))

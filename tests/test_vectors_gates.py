@@ -118,7 +118,8 @@ def test_record_and_diff_run_in_the_worker_and_a_crash_is_a_regression(tmp_path)
     assert all(row["after"]["ratio"] == "Infinity" and "the target process died" in row["after"]["answer"]
                for row in d["newlyFailing"]), d["newlyFailing"]
     rec2 = tmp_path / "crash.json"
-    assert cli("record", "--target", "tests.targets:CrashOnOrigin", "--id", "euclid.norm", "--out", rec2).returncode == 0
+    assert cli("record", "--target", "tests.targets:CrashOnOrigin", "--id", "euclid.norm",
+               "--out", rec2).returncode == 0
     cases = json.loads(rec2.read_text())["cases"]
     assert {k for k, c in cases.items() if c["status"] == "fail" and c["ratio"] == "Infinity"} >= dead
     assert sum(c["status"] == "pass" for c in cases.values()) > 0
@@ -152,7 +153,8 @@ def test_in_process_and_worker_results_agree(tmp_path):
 def test_a_target_that_does_not_load_exits_2_with_why(tmp_path, cmd):
     rec = tmp_path / "rec.json"
     assert cli("record", "--target", "tests.targets:UserNorm", "--id", "euclid.norm", "--out", rec).returncode == 0
-    args = {"vectors check": ["vectors", "check", "--id", "euclid.norm"], "record": ["record", "--out", tmp_path / "o.json"],
+    args = {"vectors check": ["vectors", "check", "--id", "euclid.norm"],
+            "record": ["record", "--out", tmp_path / "o.json"],
             "diff": ["diff", rec]}[cmd]
     env = fake_site(tmp_path)
     r = cli(*args, "--target", "tests.targets.unloadable:FakeLib", env=env)
@@ -169,7 +171,8 @@ def test_a_vectors_check_that_judges_nothing_exits_2(tmp_path):
     (and with another target that fails, still 2: the broken gate comes first)."""
     r = cli("vectors", "check", "--target", "tests.targets:UserNorm", "--id", "euclid.dot", "--quiet")
     n = len(groups("euclid.dot"))
-    assert r.returncode == 2 and f"user-norm: nothing judged: all {n} groups skipped (target lacks euclid.dot" in r.stderr, \
+    assert r.returncode == 2 and (f"user-norm: nothing judged: all {n} groups skipped "
+                                  "(target lacks euclid.dot") in r.stderr, \
         r.stderr
     r = cli("vectors", "check", "--target", "scipy", "--id", "rotation.x", "--dtype", "float32", "--quiet")
     assert r.returncode == 2 and "scipy: nothing judged" in r.stderr and "float64 only" in r.stderr, r.stderr
@@ -213,7 +216,8 @@ def test_no_vectors_found_exits_2_with_the_path_and_why(tmp_path):
         (["--vectors", tmp_path / "empty"], f"no conformance vectors in {tmp_path / 'empty'}: it has no .json files"),
         (["--vectors", tmp_path / "other"], f"no conformance vectors in {tmp_path / 'other'}: no .json file in it is a "
                                             "cgconform-vectors file"),
-        (["--vectors", one, "--id", "euclid.dot"], f"no conformance vectors for euclid.dot in {one}: none of its files"),
+        (["--vectors", one, "--id", "euclid.dot"],
+         f"no conformance vectors for euclid.dot in {one}: none of its files"),
         (["--vectors", one, "--id", "euclid.norm", "--id", "quat.nope"],
          f"no conformance vectors for quat.nope in {one}: none of its files is for it (quat.nope: no such spec ID"),
     ]

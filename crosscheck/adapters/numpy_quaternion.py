@@ -28,7 +28,8 @@ class NumpyQuaternion(Adapter):
         "rotation vector": "as_rotation_vector(q) = 2 log(q / |q|) vector part; from_rotation_vector = exp(r/2)",
         "norm": "q.norm() / np.norm is the SQUARED (Cayley) norm; np.abs(q) is |q| (used)",
         "inverse": "np.reciprocal(q) = conj(q) / |q|^2",
-        "slerp": "np.slerp_vectorized (= slerp_evaluate) (q1, q2, tau): the C routine takes the shorter arc (measured: q1 . q2 < 0 "
+        "slerp": "np.slerp_vectorized (= slerp_evaluate) (q1, q2, tau): the C routine takes the shorter arc "
+                 "(measured: q1 . q2 < 0 "
                  "interpolates towards -q2); tau is not restricted to [0, 1] (extrapolates)",
         "bad input": "as_rotation_matrix, as_rotation_vector, as_euler_angles accept non-unit q and "
                      "normalise (documented); from_rotation_matrix uses Bar-Itzhack's eigenvector method "

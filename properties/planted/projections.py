@@ -411,7 +411,8 @@ PLANTED = [
             "truncation toward 0 (int()): wrong for negative window coordinates"),
     Planted("pixel_closed_right", "view.pixel", _pixel_closed_right, ("view.pixel:edges",),
             "the right/top edge closed into the last pixel (the spec's pixels are half-open)"),
-    Planted("pixel_unchecked", "view.pixel", _pixel_unchecked, ("view.pixel:rejects_width", "view.pixel:rejects_height"),
+    Planted("pixel_unchecked", "view.pixel", _pixel_unchecked,
+            ("view.pixel:rejects_width", "view.pixel:rejects_height"),
             "negative sizes accepted"),
     nan_swallowed("view.pixel"),
 ]
