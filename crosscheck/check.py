@@ -19,6 +19,8 @@ from dataclasses import dataclass, field
 
 from .worker import MARK
 
+EXIT_OK, EXIT_VIOLATION, EXIT_USAGE = 0, 1, 2  # every command's exit codes (exit_code, below, and cli)
+
 DEFAULT_TIMEOUT = 300.0  # seconds per law and dtype; a thorough run is given 10 times as long
 
 
@@ -360,8 +362,6 @@ def exit_code(reports) -> int:
       gate is broken and must be fixed, and a 0 or 1 would speak only for the other targets;
     1 otherwise when any check is violated (a law or group failed, the target crashed or hung);
     0 when every check holds (failures a known-deviations file covers hold)."""
-    from .cli import EXIT_OK, EXIT_USAGE, EXIT_VIOLATION
-
     if unchecked(reports):
         return EXIT_USAGE
     bad = any(r["status"] in ("fail", "error") for t in reports for r in t.results)

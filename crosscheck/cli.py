@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 import textwrap
@@ -9,7 +10,8 @@ import threading
 import time
 from pathlib import Path
 
-EXIT_OK, EXIT_VIOLATION, EXIT_USAGE = 0, 1, 2
+from .check import EXIT_OK, EXIT_USAGE, EXIT_VIOLATION
+
 GATE_EXITS = """exit codes:
   0  every check holds (failures that --known lists hold)
   1  a check is violated: a law or test group failed, the target crashed or hung
@@ -102,22 +104,20 @@ def cmd_spec_coverage(args) -> int:
     not_run: dict = {}
     rows = coverage(ids, run_planted=not args.declared, progress=progress, not_run=not_run)
     lone = uncaught_laws(rows) if not args.declared else []
-    if args.json:
-        print(json.dumps(rows, indent=1))
-    else:
-        print(f"{'id':28} {'impl':5} {'laws':>4} {'planted caught':>14}  errata")
-        for r in rows:
-            print(f"{r['id']:28} {'yes' if r['impl'] else 'NO':5} {len(r['properties']):4} "
-                  f"{len(r['planted']):14}  {', '.join(r['errata'])}")
-        missing = [r["id"] for r in rows if not (r["impl"] and r["properties"] and r["planted"])]
-        if missing:
-            print("\nincomplete (no impl, no law or no caught planted bug): " + ", ".join(missing))
-        if lone:
-            print("\nlaws no planted bug was shown to catch: " + ", ".join(lone))
-        if not_run:
-            print(f"\nplanted bugs not run, so their laws are not shown to fail ({len(not_run)}): "
-                  + "; ".join(sorted({why.split(" (")[0] for why in not_run.values()})) + ": "
-                  + ", ".join(sorted(not_run)))
+    write_json(args.json, rows)
+    print(f"{'id':28} {'impl':5} {'laws':>4} {'planted caught':>14}  errata")
+    for r in rows:
+        print(f"{r['id']:28} {'yes' if r['impl'] else 'NO':5} {len(r['properties']):4} "
+              f"{len(r['planted']):14}  {', '.join(r['errata'])}")
+    missing = [r["id"] for r in rows if not (r["impl"] and r["properties"] and r["planted"])]
+    if missing:
+        print("\nincomplete (no impl, no law or no caught planted bug): " + ", ".join(missing))
+    if lone:
+        print("\nlaws no planted bug was shown to catch: " + ", ".join(lone))
+    if not_run:
+        print(f"\nplanted bugs not run, so their laws are not shown to fail ({len(not_run)}): "
+              + "; ".join(sorted({why.split(" (")[0] for why in not_run.values()})) + ": "
+              + ", ".join(sorted(not_run)))
     # every law must be shown to fail: over the whole suite, a law no planted bug caught is a gap
     # (with --id, a law of several IDs may be caught by another ID's bug, which is not run)
     bad = any(not (r["impl"] and r["properties"] and r["planted"]) for r in rows) or bool(not_run) or (
@@ -148,9 +148,7 @@ def cmd_targets(args) -> int:
     described = dict(zip(variants, _describe_all(variants)))
     rows = [x for r in rows for x in [r] + [described[f"{r['name']}[{v}]"] for v in
                                             (r.get("variants", {}) if r["status"] == "available" else {})]]
-    if args.json:
-        print(json.dumps(rows, indent=1))
-        return EXIT_OK
+    write_json(args.json, rows)
     for r in rows:
         if r["status"] != "available":
             print(f"{r['name']:17} {r['status']}: {r['reason']}")
@@ -312,8 +310,7 @@ def cmd_check(args) -> int:
     data = {"profile": args.profile, "seed": args.seed, "targets": [r.to_json() for r in reports]}
     if args.known:
         data["staleDeviations"] = stale
-    if args.json:
-        Path(args.json).write_text(json.dumps(data, indent=1))
+    write_json(args.json, data)
     if args.junit:
         Path(args.junit).write_text(junit_xml(reports))
     return _verdict("check", reports, "law runs")
@@ -467,8 +464,7 @@ def cmd_vectors_check(args) -> int:
     _show(reports, stale, args.known, "groups")
     data = {"profile": "vectors", "vectors": str(folder), "targets": [r.to_json() for r in reports],
             "staleDeviations": stale}
-    if args.json:
-        Path(args.json).write_text(json.dumps(data, indent=1))
+    write_json(args.json, data)
     if args.junit:
         Path(args.junit).write_text(junit_xml(reports))
     return _verdict("vectors check", reports, "groups")
@@ -506,9 +502,7 @@ def cmd_vectors_tightness(args) -> int:
         _err("cgconform vectors tightness: the record holds no test judged against a tolerance")
         return EXIT_USAGE
     print(L.tightness_table(rows))
-    if args.json:
-        Path(args.json).write_text(json.dumps({"target": rec["target"], "version": rec["version"], "ids": rows},
-                                              indent=1))
+    write_json(args.json, {"target": rec["target"], "version": rec["version"], "ids": rows})
     return EXIT_OK
 
 
@@ -540,7 +534,7 @@ def cmd_diff(args) -> int:
 
     before = V.load_record(args.record)
     if not any(c["status"] in ("pass", "fail") for c in before["cases"].values()):
-        _err(f"cgconform diff: {args.record} holds no test that passed or failed: nothing to compare")
+        _err(f"cgconform vectors diff: {args.record} holds no test that passed or failed: nothing to compare")
         return EXIT_USAGE
     # every ID asked for must have vectors; of the record's own, those still there are compared
     every_id = bool(args.id)
@@ -571,8 +565,7 @@ def cmd_diff(args) -> int:
     if d["specChanged"]:
         print("  vectors changed since the record (spec or oracle): " + ", ".join(d["specChanged"]))
     print(f"{d['regressions']} regressions")
-    if args.json:
-        Path(args.json).write_text(json.dumps(d, indent=1))
+    write_json(args.json, d)
     return EXIT_VIOLATION if d["regressions"] else EXIT_OK
 
 
@@ -596,20 +589,47 @@ def cmd_bench(args) -> int:
         rows = bench.regimes(n=args.regimes, backends=("numpy",) if args.no_jax else ("numpy", "jax", "torch"),
                              progress=lambda r: _err(f"  {r['id']}: done"))
         print(bench.regimes_markdown(rows))
-        if args.json:
-            Path(args.json).write_text(json.dumps(rows, indent=1))
+        write_json(args.json, rows)
         return EXIT_OK
     backends = ("numpy",) if args.no_jax else ("numpy", "jax")
     rows = bench.run(n=args.n, repeats=args.repeats, backends=backends,
                      progress=lambda r: _err(f"  {r['label']}: " + ", ".join(
                          f"{k} {v:.2f}x" for k, v in r["ratios"].items()) + " of scipy"))
     print(bench.markdown(rows))
-    if args.json:
-        Path(args.json).write_text(json.dumps(rows, indent=1))
+    write_json(args.json, rows)
     return EXIT_OK
 
 
+def _parent(*names, **kw) -> argparse.ArgumentParser:
+    """A parent parser of one option, shared by the commands that take it (one spelling, one help)."""
+    parent = argparse.ArgumentParser(add_help=False)
+    parent.add_argument(*names, **kw)
+    return parent
+
+
+TARGET_HELP = ("impl-numpy | impl-jax | impl-torch | a built-in adapter | a registered one (`cgconform targets`) | "
+               "module.path:Adapter; name[variant] for one API variant of a target (repeatable)")
+
+
 def parser() -> argparse.ArgumentParser:
+    targets = _parent("--target", action="append", required=True, help=TARGET_HELP)
+    one_target = _parent("--target", required=True, help="as for `check`, one target")
+    ids = _parent("--id", action="append", help="only this spec ID (repeatable)")
+    as_json = _parent("--json", metavar="FILE",
+                      help="write the results as JSON to FILE ('-': to standard output, the text to standard error)")
+    junit = _parent("--junit", metavar="FILE", help="write JUnit XML to FILE")
+    quiet = _parent("--quiet", action="store_true", help="no progress lines")
+    known = _parent("--known", metavar="FILE",
+                    help="a known-deviations file: the failures it lists do not fail the run")
+    vectors = _parent("--vectors", metavar="DIR",
+                      help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
+    group_timeout = _parent("--timeout", type=float, default=None,
+                            help="seconds per test group before the target counts as hung (default 300)")
+    dtypes = _parent("--dtype", action="append", choices=["float32", "float64"], help="only this dtype (repeatable)")
+    profile = argparse.ArgumentParser(add_help=False)
+    profile.add_argument("--profile", choices=["quick", "default", "thorough"], default="default")
+    profile.add_argument("--seed", type=int, default=None, help="random instead of derandomised, with this seed")
+
     p = argparse.ArgumentParser(prog="cgconform", description="Verification and fuzz suite for 3D graphics math.")
     sub = p.add_subparsers(dest="command", required=True)
 
@@ -619,126 +639,90 @@ def parser() -> argparse.ArgumentParser:
     show = ssub.add_parser("show", help="one formula: statement, domain, bound, errata, laws")
     show.add_argument("id")
     show.set_defaults(fn=cmd_spec_show)
-    cov = ssub.add_parser("coverage", help="impl, laws and caught planted bugs per ID (runs the planted bugs)")
-    cov.add_argument("--json", action="store_true")
-    cov.add_argument("--id", action="append", help="only this ID (repeatable)")
+    cov = ssub.add_parser("coverage", parents=[ids, as_json, quiet],
+                          help="impl, laws and caught planted bugs per ID (runs the planted bugs)")
     cov.add_argument("--declared", action="store_true", help="list declared planted bugs without running them")
-    cov.add_argument("--quiet", action="store_true")
     cov.set_defaults(fn=cmd_spec_coverage)
 
-    run = sub.add_parser("run", help="every law on impl on every backend and on every installed library; "
-                                      "summary and report/")
-    run.add_argument("--target", action="append", help="only this target (repeatable; default: all built in)")
+    run = sub.add_parser("run", parents=[profile, ids, quiet],
+                         help="every law on impl on every backend and on every installed library; summary and report/")
+    run.add_argument("--target", action="append", help="only this target (repeatable; default: every one known)")
     run.add_argument("--jobs", type=int, default=2, help="targets checked at once (default 2)")
-    run.add_argument("--profile", choices=["quick", "default", "thorough"], default="default")
-    run.add_argument("--seed", type=int, default=None, help="random instead of derandomised, with this seed")
     run.add_argument("--backend", action="append", choices=["numpy", "jax", "torch"])
-    run.add_argument("--id", action="append", help="only laws of this ID (repeatable)")
     run.add_argument("--report", default="report", help="folder for run.md and run.json")
     run.add_argument("--no-variants", action="store_true",
                      help="only the targets themselves, not their API variants (name[variant])")
-    run.add_argument("--quiet", action="store_true")
     run.set_defaults(fn=cmd_run)
 
-    rp = sub.add_parser("replay", help="re-run one law on one case (the command a failure prints)")
+    rp = sub.add_parser("replay", parents=[one_target],
+                        help="re-run one law on one case (the command a failure prints)")
     rp.add_argument("law")
-    rp.add_argument("--target", required=True)
     rp.add_argument("--case", required=True, help="the case as JSON")
     rp.set_defaults(fn=cmd_replay)
 
-    ck = sub.add_parser("check", help="check targets (impl, another library's adapter, or yours) against every law",
+    ck = sub.add_parser("check", parents=[targets, profile, ids, dtypes, as_json, junit, known, quiet],
+                        help="check targets (impl, another library's adapter, or yours) against every law",
                         epilog=GATE_EXITS, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ck.add_argument("--target", action="append", required=True,
-                    help="impl-numpy | impl-jax | impl-torch | a built-in adapter | module.path:Adapter; "
-                         "name[variant] for one API variant of a target (repeatable)")
-    ck.add_argument("--profile", choices=["quick", "default", "thorough"], default="default")
-    ck.add_argument("--seed", type=int, default=None, help="random instead of derandomised, with this seed")
-    ck.add_argument("--id", action="append", help="only laws of this ID (repeatable)")
-    ck.add_argument("--dtype", action="append", choices=["float32", "float64"], help="only this dtype (repeatable)")
-    ck.add_argument("--json", help="write the results to this file")
-    ck.add_argument("--junit", help="write JUnit XML to this file")
     ck.add_argument("--timeout", type=float, default=None,
                     help="seconds per law and dtype before the target counts as hung")
-    ck.add_argument("--known", help="a known-deviations file: the failures it lists do not fail the run")
     ck.add_argument("--variants", action="store_true",
                     help="also each API variant of each target named, judged as a target of its own, name[variant] "
                          "(the targets named alone by default; name[variant] names one)")
-    ck.add_argument("--quiet", action="store_true")
     ck.set_defaults(fn=cmd_check)
 
-    vp = sub.add_parser("vectors", help="the conformance vectors: export them, check a target against them")
+    vp = sub.add_parser("vectors", help="the conformance vectors: export them, check a target against them, "
+                                        "record a target's answers and diff two records")
     vsub = vp.add_subparsers(dest="vcmd", required=True)
-    ve = vsub.add_parser("export", help="write vectors/<ID>.json for every spec ID (and schema.json)")
+    ve = vsub.add_parser("export", parents=[ids, quiet], help="write vectors/<ID>.json for every spec ID "
+                                                             "(and schema.json)")
     ve.add_argument("--out", help="folder (default: the package's vectors, the checkout's vectors/ in a checkout)")
-    ve.add_argument("--id", action="append", help="only this ID (repeatable)")
     ve.add_argument("--memo", help="a folder where the exact part of every test (expected values, tolerances, "
                                    "flags: mpmath's, the same on every machine) is kept for the next export, "
                                    "which then redoes only the floating-point work")
-    ve.add_argument("--quiet", action="store_true")
     ve.set_defaults(fn=cmd_vectors_export)
-    vc = vsub.add_parser("check", help="check targets against the vectors (exit codes and JSON as `check`)",
+    vc = vsub.add_parser("check", parents=[targets, vectors, ids, dtypes, group_timeout, known, as_json, junit, quiet],
+                         help="check targets against the vectors (exit codes and JSON as `check`)",
                          epilog=GATE_EXITS, formatter_class=argparse.RawDescriptionHelpFormatter)
-    vc.add_argument("--target", action="append", required=True, help="as for `check` (repeatable)")
-    vc.add_argument("--vectors",
-                    help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
-    vc.add_argument("--id", action="append", help="only this ID (repeatable)")
     vc.add_argument("--tc", action="append", type=int, help="only this tcId (repeatable; with --id)")
-    vc.add_argument("--dtype", action="append", choices=["float32", "float64"])
-    vc.add_argument("--timeout", type=float, default=None,
-                    help="seconds per test group before the target counts as hung (default 300)")
-    vc.add_argument("--known", help="a known-deviations file: the failures it lists do not fail the run")
-    vc.add_argument("--json", help="write the results to this file")
-    vc.add_argument("--junit", help="write JUnit XML to this file")
-    vc.add_argument("--quiet", action="store_true")
     vc.set_defaults(fn=cmd_vectors_check)
-    vt = vsub.add_parser("tightness", help="per ID, the median and largest tolerance / error of a target "
-                                           "(how much room each tolerance leaves it)")
-    vt.add_argument("--record", help="a record written by `cgconform record`")
-    vt.add_argument("--target", help="record this target now (as `cgconform record`)")
-    vt.add_argument("--vectors",
-                    help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
-    vt.add_argument("--id", action="append", help="only this ID (repeatable; with --target)")
-    vt.add_argument("--timeout", type=float, default=None, help="as for `vectors check`")
-    vt.add_argument("--json", help="write the rows to this file")
-    vt.add_argument("--quiet", action="store_true")
+    vt = vsub.add_parser("tightness", parents=[vectors, ids, group_timeout, as_json, quiet],
+                         help="per ID, the median and largest tolerance / error of a target (how much room each "
+                              "tolerance leaves it)")
+    vt.add_argument("--record", help="a record written by `cgconform vectors record`")
+    vt.add_argument("--target", help="record this target now (as `cgconform vectors record`)")
     vt.set_defaults(fn=cmd_vectors_tightness)
+    record_exits = ("exit codes: 0 recorded; 2 the target did not load or judged no test, no vectors were found, or "
+                    "an input file is malformed (nothing is written)")
+    diff_exits = ("exit codes: 0 no regression; 1 a regression; 2 the target did not load, the record is malformed "
+                  "or holds no judged test, or no vectors were found")
+    # `vectors record` and `vectors diff`; `record` and `diff` at the top level are the old spellings, kept
+    for where, prefix in ((vsub, ""), (sub, "the same as `vectors record`: ")):
+        rc = where.add_parser("record", parents=[one_target, vectors, ids, group_timeout],
+                              help=prefix + "a target's answers and errors on the vectors, for `diff` later",
+                              epilog=record_exits)
+        rc.add_argument("--out", required=True, help="the record's file")
+        rc.set_defaults(fn=cmd_record)
+    for where, prefix in ((vsub, ""), (sub, "the same as `vectors diff`: ")):
+        df = where.add_parser("diff", parents=[one_target, vectors, group_timeout, as_json],
+                              help=prefix + "what changed since a record: exit 1 on a regression", epilog=diff_exits)
+        df.add_argument("record")
+        df.add_argument("--id", action="append", help="only this spec ID (default: the record's)")
+        df.add_argument("--factor", type=float, default=10.0,
+                        help="an error (in units of the tolerance, at least 0.01) grown by more than this is a "
+                             "regression")
+        df.add_argument("--show", type=int, default=10, help="rows listed per kind of change")
+        df.set_defaults(fn=cmd_diff)
 
-    rc = sub.add_parser("record", help="a target's answers and errors on the vectors, for `diff` later",
-                        epilog="exit codes: 0 recorded; 2 the target did not load or judged no test, no vectors were "
-                               "found, or an input file is malformed (nothing is written)")
-    rc.add_argument("--target", required=True)
-    rc.add_argument("--out", required=True)
-    rc.add_argument("--vectors",
-                    help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
-    rc.add_argument("--id", action="append", help="only this ID (repeatable)")
-    rc.add_argument("--timeout", type=float, default=None, help="seconds per test group (as for `vectors check`)")
-    rc.set_defaults(fn=cmd_record)
-    df = sub.add_parser("diff", help="what changed since a record: exit 1 on a regression",
-                        epilog="exit codes: 0 no regression; 1 a regression; 2 the target did not load, the record "
-                               "is malformed or holds no judged test, or no vectors were found")
-    df.add_argument("record")
-    df.add_argument("--target", required=True)
-    df.add_argument("--vectors",
-                    help="folder of vectors (default: the package's, the checkout's vectors/ in a checkout)")
-    df.add_argument("--id", action="append", help="only this ID (default: the record's)")
-    df.add_argument("--factor", type=float, default=10.0,
-                    help="an error (in units of the tolerance, at least 0.01) grown by more than this is a regression")
-    df.add_argument("--show", type=int, default=10, help="rows listed per kind of change")
-    df.add_argument("--json", help="write the changes to this file")
-    df.add_argument("--timeout", type=float, default=None, help="seconds per test group (as for `vectors check`)")
-    df.set_defaults(fn=cmd_diff)
-
-    tg = sub.add_parser("targets", help="what can be checked: backends, versions")
-    tg.add_argument("--json", action="store_true")
+    tg = sub.add_parser("targets", parents=[as_json], help="what can be checked: backends, versions")
     tg.set_defaults(fn=cmd_targets)
 
     sub.add_parser("laws", help="every law").set_defaults(fn=cmd_laws)
 
-    bn = sub.add_parser("bench", help="speed of impl's batched conversions as ratios to scipy's Rotation")
+    bn = sub.add_parser("bench", parents=[as_json],
+                        help="speed of impl's batched conversions as ratios to scipy's Rotation")
     bn.add_argument("--n", type=int, default=10**6, help="inputs per batch")
     bn.add_argument("--repeats", type=int, default=5, help="best of this many, interleaved")
     bn.add_argument("--no-jax", action="store_true", help="numpy only")
-    bn.add_argument("--json", help="also write the rows to this file")
     bn.add_argument("--regimes", type=int, nargs="?", const=2000, default=0, metavar="N",
                     help="instead: accuracy against the exact oracle, impl vs scipy, N seeded inputs per regime "
                          "(2000 by default; --no-jax: impl on numpy only)")
@@ -746,11 +730,31 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
+_STDOUT = sys.stdout  # where `--json -` writes (the text goes to standard error meanwhile)
+
+
+def write_json(dest: str | None, data) -> None:
+    """The results as JSON to the file ``dest``, or to standard output when it is '-'."""
+    if dest is None:
+        return
+    text = json.dumps(data, indent=1)
+    if dest == "-":
+        _STDOUT.write(text + "\n")
+        _STDOUT.flush()
+    else:
+        Path(dest).write_text(text)
+
+
 def main(argv=None) -> int:
     from .inputs import InputFileError
 
+    global _STDOUT
     args = parser().parse_args(argv)
+    _STDOUT = sys.stdout
     try:
+        if getattr(args, "json", None) == "-":  # standard output is the JSON's alone
+            with contextlib.redirect_stdout(sys.stderr):
+                return args.fn(args)
         return args.fn(args)
     except InputFileError as e:  # a malformed or missing input file: its message names it, where, and why
         cmd = " ".join(x for x in (args.command, getattr(args, "vcmd", None), getattr(args, "spec_command", None)) if x)

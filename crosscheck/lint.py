@@ -43,7 +43,7 @@ QUATERNION_KINDS = ("quaternion", "unit_quaternion", "quaternion_set")
 
 def _members(test) -> list[list[float]]:
     """The right answers of a test, flat; for "unit-axis" (theta = 0) only theta counts."""
-    from .vectors import unnum
+    from .vectors_schema import unnum
 
     eq = test.get("equivalence", "none")
     if eq == "any-of":
@@ -84,7 +84,7 @@ def _inverse(M):
 
 
 def _nest_floats(v):
-    from .vectors import unnum
+    from .vectors_schema import unnum
 
     return [_nest_floats(x) for x in v] if isinstance(v, list) else float(unnum(v))
 
@@ -121,7 +121,7 @@ def float32_answer(formula, test):
     from cgconform.properties.accuracy import exact_inputs, oracle_of
     from cgconform.spec import exact as X
 
-    from .vectors import case_of
+    from .vectors_judge import case_of
 
     case = case_of(formula, test, "float32")
     if any(isinstance(v, np.ndarray) and not np.all(np.isfinite(v)) for v in case.values()):
@@ -168,7 +168,7 @@ def rounding_reach(formula, test, dtype_name, sizes) -> list | None:
     from cgconform.properties.accuracy import exact_inputs
     from cgconform.spec import exact as X
 
-    from .vectors import case_of
+    from .vectors_judge import case_of
 
     dtype = np.dtype(dtype_name)
     ex = exact_inputs(formula, case_of(formula, test, dtype_name))
@@ -212,7 +212,7 @@ def lint_test(formula, test, dtype_name, wrong, reach=None) -> tuple[list[str], 
     IllConditioned. Anything else is a problem: an export error."""
     from cgconform.properties.law import Violation
 
-    from .vectors import judge
+    from .vectors_judge import judge
 
     if test["result"] == "invalid" or formula.exact_output or test.get("equivalence") == "euler-set":
         return [], []
@@ -290,11 +290,11 @@ class LintError(ValueError):
 # --- tightness: how much room a tolerance leaves a good implementation --------------------------
 
 def tightness(record: dict) -> list[dict]:
-    """Per spec ID, from a target's record (`cgconform record`): over its tests judged against a
+    """Per spec ID, from a target's record (`cgconform vectors record`): over its tests judged against a
     tolerance, the ratio tolerance / error at each test's tightest component (the inverse of the
     judge's ratio), its median and largest, and how many answers were exact (error 0: no ratio).
     A large median says the bound is loose for that target; the lint says whether it is vacuous."""
-    from .vectors import unnum
+    from .vectors_schema import unnum
 
     per: dict[str, list] = {}
     for key, c in record["cases"].items():

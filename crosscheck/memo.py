@@ -33,7 +33,7 @@ def code_digest() -> str:
         here = Path(__file__).resolve().parent
         files = [*sorted(Path(cgconform.spec.__file__).parent.glob("*.py")),
                  *sorted(Path(cgconform.properties.__file__).parent.glob("*.py")),
-                 here / "vectors.py", here / "memo.py"]
+                 *sorted(here.glob("vectors*.py")), here / "lint.py", here / "memo.py"]
         for p in files:
             h.update(p.name.encode() + b"\0" + p.read_bytes() + b"\0")
         for dist in ("mpmath", "numpy"):

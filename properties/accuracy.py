@@ -9,7 +9,7 @@ import numpy as np
 
 from cgconform.spec import exact as X
 from cgconform.spec.errors import DomainError
-from cgconform.spec.formula import Formula, get
+from cgconform.spec import Formula, get
 
 from .law import Measured, OutOfDomain, Violation, dtype_of, law, note_behaviour
 from .target import TargetError

@@ -24,7 +24,7 @@ from hypothesis import strategies as st
 
 from cgconform.spec import crmath as cr
 from cgconform.spec import exact as X
-from cgconform.spec.formula import get
+from cgconform.spec import get
 
 from .accuracy import call_in_domain, geodesic
 from .law import Violation, dtype_of, law

@@ -136,28 +136,6 @@ def law(name: str, ids, strategy, doc: str, fixed=None, dtypes=("float32", "floa
     return deco
 
 
-def all_laws() -> list[Law]:
-    from . import (affine, axis_angle, conversions, euclid, euler, interpolation, planes, projections,  # noqa: F401
-                   quaternions, transforms)  # registration on import
-    from . import policies  # noqa: F401  (after the chapters: it reads their answer sets)
-    from . import gradients
-
-    gradients.register()  # after the chapters: a gradient law draws its ID's accuracy cases
-    from . import batches
-
-    batches.register()  # likewise, and runs its accuracy law's check
-
-    return sorted(LAWS.values(), key=lambda l: l.name)
-
-
-def get_law(name: str) -> Law:
-    all_laws()
-    try:
-        return LAWS[name]
-    except KeyError:
-        raise KeyError(f"no law {name!r}") from None
-
-
 def dtype_of(case: dict) -> np.dtype:
     for v in case.values():
         if isinstance(v, np.ndarray) and v.dtype.kind == "f":

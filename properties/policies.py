@@ -65,7 +65,7 @@ from cgconform.spec import exact as X
 from cgconform.spec import transforms as T
 from cgconform.spec.errors import DomainError
 from cgconform.spec.exact import MP
-from cgconform.spec.formula import get
+from cgconform.spec import get
 
 from .accuracy import ANSWER_SETS, as_mp, check_errors, component_bounds, exact_inputs, flat, flushes, in_domain, \
     oracle_of

@@ -131,13 +131,13 @@ class Formula:
         return self.tolerance is None
 
 
-_REGISTRY: dict[str, Formula] = {}
+FORMULAS: dict[str, Formula] = {}
 
 
 def register(formula: Formula) -> Formula:
-    if formula.id in _REGISTRY:
+    if formula.id in FORMULAS:
         raise ValueError(f"duplicate spec ID {formula.id!r}")
-    _REGISTRY[formula.id] = formula
+    FORMULAS[formula.id] = formula
     return formula
 
 
@@ -146,23 +146,10 @@ def require_finite(chapter: int) -> None:
     formulas (impl.core.implements enforces it for every ID whose record has it)."""
     from dataclasses import replace
 
-    for f in [f for f in _REGISTRY.values() if f.chapter == chapter]:
+    for f in [f for f in FORMULAS.values() if f.chapter == chapter]:
         extra = tuple((a.name, _conv.FINITE_RULE) for a in f.inputs
                       if a.kind != "choice" and (a.name, _conv.FINITE_RULE) not in f.bad_input)
-        _REGISTRY[f.id] = replace(f, bad_input=f.bad_input + extra)
-
-
-def get(formula_id: str) -> Formula:
-    _load()
-    try:
-        return _REGISTRY[formula_id]
-    except KeyError:
-        raise KeyError(f"no spec ID {formula_id!r}; `cgconform spec list` lists them") from None
-
-
-def all_formulas() -> list[Formula]:
-    _load()
-    return sorted(_REGISTRY.values(), key=lambda f: (f.chapter, f.id))
+        FORMULAS[f.id] = replace(f, bad_input=f.bad_input + extra)
 
 
 CHAPTERS = {
@@ -176,9 +163,3 @@ CHAPTERS = {
     8: "Quaternions: Hamilton's algebra, rotations, conversion to and from matrices",
     9: "Interpolation: slerp, Euclidean and spherical Bezier curves",
 }
-
-
-def _load() -> None:
-    # The chapter modules register their formulas on import.
-    from . import (affine, axis_angle, euclid, euler, interpolation, planes, projections,  # noqa: F401
-                   quaternions, transforms)

@@ -34,7 +34,7 @@ def check_json(tmp_path, target, fid, *extra):
 
 @pytest.fixture(scope="module")
 def described():
-    r = cli("targets", "--json")
+    r = cli("targets", "--json", "-")
     assert r.returncode == 0, r.stderr
     return {row["name"]: row for row in json.loads(r.stdout)}
 

@@ -56,9 +56,10 @@ def test_best_representation_table_names_real_laws_and_ids():
 
 
 def test_coverage_command_json():
-    """The CLI runs the planted bugs live; one ID keeps this quick."""
+    """The CLI runs the planted bugs live; one ID keeps this quick. `--json -`: the JSON alone on
+    standard output (the table goes to standard error)."""
     out = subprocess.run([sys.executable, "-m", "cgconform.crosscheck.cli", "spec", "coverage", "--json",
-                          "--quiet", "--id", "euclid.cross"], capture_output=True, text=True, check=True)
+                          "-", "--quiet", "--id", "euclid.cross"], capture_output=True, text=True, check=True)
     rows = json.loads(out.stdout)
     assert [r["id"] for r in rows] == ["euclid.cross"]
     row = rows[0]

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 
 from cgconform.crosscheck import vectors as V
+from cgconform.properties.accuracy import flat
 from cgconform.properties import ImplTarget, all_laws
 from cgconform.properties.law import SEVERITIES
 from cgconform.spec import all_formulas, get
@@ -70,7 +71,7 @@ def test_file_is_schema_valid_with_unique_tcids_and_right_counts(fid):
             for t in g["tests"]:
                 for v in t["inputs"].values():
                     if not isinstance(v, str) and v is not None:
-                        a = np.asarray(V._nest(V.unnum, v), dtype=np.float64)
+                        a = np.asarray(V.nest(V.unnum, v), dtype=np.float64)
                         assert np.array_equal(a.astype(np.float32).astype(np.float64), a, equal_nan=True)
 
 
@@ -118,9 +119,9 @@ def test_expected_values_are_the_oracle_correctly_rounded():
         f = get(fid)
         for g in doc(fid)["testGroups"]:
             for t in [t for t in g["tests"] if t["result"] == "valid"][:30]:
-                exact = V._flat(f.oracle(**exact_inputs(f, V.case_of(f, t, g["dtype"]))))
+                exact = flat(f.oracle(**exact_inputs(f, V.case_of(f, t, g["dtype"]))))
                 want = [float(np.float64(float(to_fraction(x))).astype(g["dtype"])) for x in exact]
-                got = [V.unnum(x) for x in V._flat(t["expected"])]
+                got = [V.unnum(x) for x in flat(t["expected"])]
                 ulp32 = [float(np.spacing(np.float32(abs(w)))) for w in want]
                 assert all(a == b or (g["dtype"] == "float32" and abs(a - b) <= u) for a, b, u in
                            zip(got, want, ulp32)), (fid, t["tcId"], got, want)
@@ -346,11 +347,14 @@ def test_diff_compares_failing_tests_by_their_severity_class():
 def test_diff_finds_the_regression_between_two_releases(tmp_path):
     rec1, rec2 = tmp_path / "r1.json", tmp_path / "r2.json"
     sel = ["--id", "quat.slerp", "--id", "quat.to_matrix"]
-    assert cli("record", "--target", "tests.targets.versioned:Release1", "--out", rec1, *sel).returncode == 0
+    assert cli("vectors", "record", "--target", "tests.targets.versioned:Release1", "--out", rec1,
+               *sel).returncode == 0
     out = tmp_path / "d.json"
-    r = cli("diff", rec1, "--target", "tests.targets.versioned:Release2", "--json", out)
+    r = cli("vectors", "diff", rec1, "--target", "tests.targets.versioned:Release2", "--json", "-")
     assert r.returncode == 1, r.stdout + r.stderr
-    d = json.loads(out.read_text())
+    d = json.loads(r.stdout)  # `--json -`: the JSON alone on standard output, the text on standard error
+    assert f"{d['regressions']} regressions" in r.stderr, r.stderr
+    # `record` and `diff` at the top level: the old spellings, the same commands
     assert d["versions"] == {"before": "1.0", "after": "2.0"}
     assert d["newlyFailing"] and all(row["law"].startswith("quat.slerp:") for row in d["newlyFailing"])
     assert not d["newlyPassing"] and d["regressions"] == len(d["newlyFailing"]) + len(d["errorGrew"])
@@ -433,13 +437,14 @@ def _platform_arithmetic(path: Path) -> list[str]:
 
 def test_the_exact_part_uses_no_platform_arithmetic():
     """What decides a verdict or a vectors file, the spec (oracles, bounds, domains), the laws and
-    their strategies (properties) and the export (crosscheck/vectors.py), computes with mpmath,
+    their strategies (properties) and the export and judge (crosscheck/vectors*.py, lint.py), computes with mpmath,
     Fractions, IEEE operations and spec.crmath's correctly rounded functions, never with a numpy or
     libm function or a BLAS product whose bits depend on the CPU. (spec.crmath itself is where the
     correctly rounded versions are made; the lint sees it too.) A lint, so that a new law cannot
     bring one back unnoticed; the byte-equality test above is the proof on this machine."""
     files = [*sorted((ROOT / "spec").glob("*.py")), *sorted((ROOT / "properties").glob("*.py")),
-             ROOT / "crosscheck" / "vectors.py", ROOT / "crosscheck" / "memo.py"]
+             *sorted((ROOT / "crosscheck").glob("vectors*.py")), ROOT / "crosscheck" / "lint.py",
+             ROOT / "crosscheck" / "memo.py"]
     found = [hit for p in files for hit in _platform_arithmetic(p)]
     assert not found, found
 

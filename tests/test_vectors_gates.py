@@ -292,12 +292,14 @@ def test_the_validation_cache_is_used_and_never_hides_a_changed_file(tmp_path, m
 
             yield ValidationError("refused", path=["x"])
 
-    monkeypatch.setattr(V, "_VALIDATOR", Refuses())
+    from cgconform.crosscheck import vectors_judge as VJ  # where the files are read and validated
+
+    monkeypatch.setattr(VJ, "_VALIDATOR", Refuses())
     assert V.load(folder)  # the remembered bytes: not validated again
     copy_of(tmp_path, change=lambda d: d.update(generatedBy=d["generatedBy"] + " "))  # valid, other bytes
     with pytest.raises(V.VectorsError, match=r"\$\.x: refused"):
         V.load(folder)
-    monkeypatch.setattr(V, "_VALIDATOR", None)
+    monkeypatch.setattr(VJ, "_VALIDATOR", None)
     copy_of(tmp_path, change=lambda d: d["testGroups"][0].update(law=7))
     with pytest.raises(V.VectorsError, match=r"\$\.testGroups\[0\]\.law: 7 is not of type 'string'"):
         V.load(folder)
