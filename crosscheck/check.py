@@ -368,32 +368,37 @@ def exit_code(reports) -> int:
     return EXIT_VIOLATION if bad else EXIT_OK
 
 
-def junit_xml(reports) -> str:
-    from xml.sax.saxutils import escape, quoteattr
+def _xml_text(text: str) -> str:
+    """Text XML 1.0 can hold: a character it forbids (a control character in a library's message)
+    becomes U+FFFD."""
+    return "".join(c if c in "\t\n\r" or (" " <= c <= "\ud7ff") or ("\ue000" <= c <= "\ufffd")
+                   or c >= "\U00010000" else "\ufffd" for c in text)
 
-    out = ['<?xml version="1.0" encoding="UTF-8"?>', "<testsuites>"]
+
+def junit_xml(reports) -> str:
+    """The reports as JUnit XML (xml.etree.ElementTree): a testsuite per target, a testcase per law
+    run or test group (`law[dtype]`); a target that was not checked is an error (the gate exits 2)."""
+    import xml.etree.ElementTree as ET
+
+    root = ET.Element("testsuites")
     for t in reports:
         res = t.results
-        fails = sum(r["status"] == "fail" for r in res)
-        errors = sum(r["status"] == "error" for r in res) + (t.status != "checked")
-        skips = sum(r["status"] == "skip" for r in res)
-        out.append(f"  <testsuite name={quoteattr(t.name)} tests=\"{max(len(res), 1)}\" failures=\"{fails}\" "
-                   f"errors=\"{errors}\" skipped=\"{skips}\">")
+        suite = ET.SubElement(root, "testsuite", {
+            "name": _xml_text(t.name), "tests": str(max(len(res), 1)),
+            "failures": str(sum(r["status"] == "fail" for r in res)),
+            "errors": str(sum(r["status"] == "error" for r in res) + (t.status != "checked")),
+            "skipped": str(sum(r["status"] == "skip" for r in res))})
         if t.status != "checked":  # an error, not a skip: the gate exits 2 on it
-            out.append(f"    <testcase classname={quoteattr(t.name)} name=\"load\">"
-                       f"<error message={quoteattr(t.reason)}/>"
-                       "</testcase>")
+            case = ET.SubElement(suite, "testcase", {"classname": _xml_text(t.name), "name": "load"})
+            ET.SubElement(case, "error", {"message": _xml_text(t.reason or "")})
         for r in res:
-            name = quoteattr(f"{r['law']}[{r['dtype']}]")
-            body = ""
+            case = ET.SubElement(suite, "testcase", {"classname": _xml_text(t.name),
+                                                     "name": _xml_text(f"{r['law']}[{r['dtype']}]")})
             if r["status"] in ("fail", "error"):
-                text = escape(r["message"] + ("\nreplay: " + r["replay"] if r.get("replay") else ""))
-                body = f"<{'failure' if r['status'] == 'fail' else 'error'} " \
-                       f"message={quoteattr(r['message'][:200])}>{text}" \
-                       f"</{'failure' if r['status'] == 'fail' else 'error'}>"
+                el = ET.SubElement(case, "failure" if r["status"] == "fail" else "error",
+                                   {"message": _xml_text(r["message"][:200])})
+                el.text = _xml_text(r["message"] + ("\nreplay: " + r["replay"] if r.get("replay") else ""))
             elif r["status"] == "skip":
-                body = f"<skipped message={quoteattr(r['message'])}/>"
-            out.append(f"    <testcase classname={quoteattr(t.name)} name={name}>{body}</testcase>")
-        out.append("  </testsuite>")
-    out.append("</testsuites>")
-    return "\n".join(out) + "\n"
+                ET.SubElement(case, "skipped", {"message": _xml_text(r["message"])})
+    ET.indent(root)
+    return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"

@@ -137,3 +137,22 @@ def test_a_check_that_judges_nothing_exits_2():
     assert r.returncode == 2 and "scipy: nothing judged: all" in r.stderr and "float64 only" in r.stderr, r.stderr
     r = check(*sel, "--dtype", "float64")
     assert r.returncode in (0, 1) and "nothing judged" not in r.stderr, r.stderr
+
+
+def test_junit_holds_any_message_and_counts_each_kind():
+    """JUnit through ElementTree: a library's message with control characters and markup still makes
+    well-formed XML, and the counts say what happened (a failure, an error, a skip, a target that
+    did not load)."""
+    from cgconform.crosscheck.check import TargetReport, junit_xml
+
+    msg = "got <nan> & \x00\x1b[31mred\x1b[0m"
+    rows = [{"law": "quat.mul:accuracy", "dtype": "float64", "status": "fail", "message": msg, "replay": "cgconform x"},
+            {"law": "quat.mul:nan", "dtype": "float64", "status": "error", "message": "crashed"},
+            {"law": "quat.mul:rejects", "dtype": "float32", "status": "skip", "message": "float64 only"},
+            {"law": "quat.mul:seed_examples", "dtype": "float64", "status": "pass", "message": ""}]
+    xml = junit_xml([TargetReport("lib", results=rows), TargetReport("gone", status="error", reason="not <installed>")])
+    lib, gone = ET.fromstring(xml.split("\n", 1)[1]).iter("testsuite")
+    assert (lib.get("tests"), lib.get("failures"), lib.get("errors"), lib.get("skipped")) == ("4", "1", "1", "1")
+    (failure,) = lib.iter("failure")
+    assert failure.text.startswith("got <nan> & \ufffd\ufffd[31mred") and failure.text.endswith("replay: cgconform x")
+    assert gone.get("errors") == "1" and next(gone.iter("error")).get("message") == "not <installed>"
