@@ -74,14 +74,14 @@ def _laws_of(fid):
 def _sources(formula, dtype):
     """(law name, origin, case) for every case of the file's dtype group, in a fixed order (only
     from laws that speak about the dtype)."""
-    from cgconform.properties.accuracy import _example_cases, representable
+    from cgconform.properties.accuracy import example_cases, representable
 
     laws = {l.name.split(":", 1)[1]: l for l in _laws_of(formula.id) if dtype.name in l.dtypes}
     main = laws.get("accuracy") or laws.get("table")
     if main is None:
         return
     n = SAMPLE.get(formula.chapter, SAMPLE_OTHER)
-    for case, ex in _example_cases(formula, dtype):
+    for case, ex in example_cases(formula, dtype):
         if representable(formula, case, ex):  # an example the dtype cannot hold exactly says nothing
             yield "seed_examples" if "seed_examples" in laws else main.name.split(":")[1], f"seed: {ex.source}", case
     for case in (main.fixed(dtype) if main.fixed else []):
@@ -260,9 +260,9 @@ def _lock(formula, ex):
         return None
     try:
         if "angles" in ex:
-            from cgconform.properties.euler import _lock_measure
+            from cgconform.properties.euler import lock_measure_angles
 
-            return float(_lock_measure(ex["angles"], ex["seq"]))
+            return float(lock_measure_angles(ex["angles"], ex["seq"]))
         if "R" in ex:
             return float(E.lock_measure_matrix(ex["R"], ex["seq"]))
         if "q" in ex:

@@ -22,8 +22,8 @@ from cgconform.spec.planes import unit_check_tolerance, unit_rule
 from cgconform.spec.transforms import FINITE_RULE
 
 from .core import asarrays, assemble, implements, lastdot, need_shape, to_binade, unit_roundoff
-from .euclid import _sqrt_dd, _sumsq_dd, _two_product, _two_square, _two_sum
-from .quaternions import _checked, _cross, _from_matrix_core, _inf, _run, _unit_bad
+from .euclid import sqrt_dd, sumsq_dd, two_product, two_square, two_sum
+from .quaternions import from_matrix_core, has_inf, plain_cross, reject_each, run_core, unit_bad
 
 __all__ = ["axis_angle_to_matrix", "axis_angle_from_matrix", "rotvec_to_matrix", "rotvec_from_matrix",
            "rotvec_to_quat", "rotvec_from_quat", "quat_to_axis_angle", "axis_angle_interpolate",
@@ -59,13 +59,13 @@ def _threshold(xp, dtype):
     return float(unit_roundoff(xp, dtype)) ** 0.5
 
 
-def _defined_perpendicular(xp, a):
+def defined_perpendicular(xp, a):
     """a x e_m / |a x e_m|, e_m the axis of a's smallest |component| (first of ties): S.defined_perpendicular."""
     m = xp.argmin(xp.abs(a), axis=-1)
     eye = xp.eye(3, dtype=a.dtype)
     e = xp.take(eye, xp.reshape(m, (-1,)), axis=0)
     e = xp.reshape(e, tuple(a.shape))
-    c = _cross(xp, a, e)
+    c = plain_cross(xp, a, e)
     cc = lastdot(xp, c, c)
     return c / _safe_sqrt(xp, cc, cc > 0)[..., None]
 
@@ -77,7 +77,7 @@ def _to_matrix_core(xp, axis, angle):
     h = xp.sin(angle * 0.5)
     Vv = 2 * (h * h)
     R = _rodrigues(xp, axis, Sv, Vv)
-    return R, _unit_bad(xp, axis, unit_check_tolerance()), _inf(xp, axis, 1), _inf(xp, angle, 0)
+    return R, unit_bad(xp, axis, unit_check_tolerance()), has_inf(xp, axis, 1), has_inf(xp, angle, 0)
 
 
 @implements("axis_angle.to_matrix")
@@ -85,8 +85,8 @@ def axis_angle_to_matrix(axis, angle):
     """Rodrigues: I + sin t K + 2 sin^2(t/2) K^2, K = [axis]_x, for a unit axis (checked)."""
     xp, (axis, angle) = asarrays(axis=axis, angle=angle)
     need_shape("axis", axis, (3,))
-    R, bad, ia, it = _run(xp, _to_matrix_core, axis, angle)
-    return _checked(xp, R, [(ia, "axis", FINITE_RULE), (it, "angle", FINITE_RULE), (bad, "axis", unit_rule("axis"))])
+    R, bad, ia, it = run_core(xp, _to_matrix_core, axis, angle)
+    return reject_each(xp, R, [(ia, "axis", FINITE_RULE), (it, "angle", FINITE_RULE), (bad, "axis", unit_rule("axis"))])
 
 
 # --- rotation vectors -----------------------------------------------------------------------------
@@ -111,8 +111,8 @@ def _fast_two_sum(xp, a, b):
 
 def _squares_diff(xp, p, i, j, k):
     """s_i^2 - s_j^2 - s_k^2 from the exact squares p (two products), rounded once."""
-    a, e1 = _two_sum(xp, p[i][0], -p[j][0])
-    a, e2 = _two_sum(xp, a, -p[k][0])
+    a, e1 = two_sum(xp, p[i][0], -p[j][0])
+    a, e2 = two_sum(xp, a, -p[k][0])
     return a + ((e1 + e2) + ((p[i][1] - p[j][1]) - p[k][1]))
 
 
@@ -131,7 +131,7 @@ def _rv_to_matrix_half_turns(xp, s, p, h, l, n, ch, sh, use):
     x, y, z = s[..., 0], s[..., 1], s[..., 2]
 
     def off(a, b, c, sign):  # 2 (s_a s_b + sign w s_c) / d
-        q, e = _two_product(xp, a, b)
+        q, e = two_product(xp, a, b)
         return 2 * (q + (e + sign * (w * c))) / d
 
     entries = [(w2 + _squares_diff(xp, p, 0, 1, 2)) / d, off(x, y, z, -1), off(x, z, y, 1),
@@ -151,9 +151,9 @@ def _rv_to_matrix_core(xp, r):
     # argument of sin and cos is right to far below an ulp of t (near a half-turn the off-diagonal
     # entries move with t: an ulp of pi is 4u)
     s, inv = to_binade(xp, r)
-    p = [_two_square(xp, s[..., i]) for i in range(3)]
-    h, l = _sumsq_dd(xp, s, p)
-    n0, c = _sqrt_dd(xp, h, l, ~small)
+    p = [two_square(xp, s[..., i]) for i in range(3)]
+    h, l = sumsq_dd(xp, s, p)
+    n0, c = sqrt_dd(xp, h, l, ~small)
     n, nl = _fast_two_sum(xp, n0, c)
     t = n * inv
     # the low part only where it is small against 1 (for t >= 64, t's own ulp is far beyond u,
@@ -170,7 +170,7 @@ def _rv_to_matrix_core(xp, r):
     Vv = xp.where(small, B, 2 * (sh * sh))
     R = _rodrigues(xp, axis, Sv, Vv)
     Rh = _rv_to_matrix_half_turns(xp, s, p, h, l, n, ch, sh, half & ~small)
-    return xp.where((half & ~small)[..., None, None], Rh, R), _inf(xp, r, 1)
+    return xp.where((half & ~small)[..., None, None], Rh, R), has_inf(xp, r, 1)
 
 
 @implements("rotvec.to_matrix")
@@ -179,8 +179,8 @@ def rotvec_to_matrix(r):
     within pi/2 of a half-turn the homogeneous quaternion form on the exact scaled r."""
     xp, (r,) = asarrays(r=r)
     need_shape("r", r, (3,))
-    R, ir = _run(xp, _rv_to_matrix_core, r)
-    return _checked(xp, R, [(ir, "r", FINITE_RULE)])
+    R, ir = run_core(xp, _rv_to_matrix_core, r)
+    return reject_each(xp, R, [(ir, "r", FINITE_RULE)])
 
 
 def _rv_to_quat_core(xp, r):
@@ -190,7 +190,7 @@ def _rv_to_quat_core(xp, r):
     h = t * 0.5
     w = xp.where(small, w_series, xp.cos(h))
     v = xp.where(small[..., None], f[..., None] * r, xp.sin(h)[..., None] * a)
-    return xp.concat([w[..., None], v], axis=-1), _inf(xp, r, 1)
+    return xp.concat([w[..., None], v], axis=-1), has_inf(xp, r, 1)
 
 
 @implements("rotvec.to_quat")
@@ -198,8 +198,8 @@ def rotvec_to_quat(r):
     """[cos(t/2), sin(t/2)/t r], t = |r| (any length); the series of sin(t/2)/t near 0 (never 0/0)."""
     xp, (r,) = asarrays(r=r)
     need_shape("r", r, (3,))
-    q, ir = _run(xp, _rv_to_quat_core, r)
-    return _checked(xp, q, [(ir, "r", FINITE_RULE)])
+    q, ir = run_core(xp, _rv_to_quat_core, r)
+    return reject_each(xp, q, [(ir, "r", FINITE_RULE)])
 
 
 def _canonical(xp, q):
@@ -224,7 +224,7 @@ def _rv_from_quat(xp, q):
 
 
 def _rv_from_quat_core(xp, q):
-    return _rv_from_quat(xp, q), _unit_bad(xp, q, SQ.QUAT_UNIT_CHECK), _inf(xp, q, 1)
+    return _rv_from_quat(xp, q), unit_bad(xp, q, SQ.QUAT_UNIT_CHECK), has_inf(xp, q, 1)
 
 
 @implements("rotvec.from_quat")
@@ -233,8 +233,8 @@ def rotvec_from_quat(q):
     atan2(n, w)/n near the identity (never 0/0), v scaled before its norm."""
     xp, (q,) = asarrays(q=q)
     need_shape("q", q, (4,))
-    r, bad, iq = _run(xp, _rv_from_quat_core, q)
-    return _checked(xp, r, [(iq, "q", FINITE_RULE), (bad, "q", unit_rule("q"))])
+    r, bad, iq = run_core(xp, _rv_from_quat_core, q)
+    return reject_each(xp, r, [(iq, "q", FINITE_RULE), (bad, "q", unit_rule("q"))])
 
 
 def _aa_of_quat(xp, q):
@@ -252,7 +252,7 @@ def _aa_of_quat(xp, q):
 
 
 def _q_to_aa_core(xp, q):
-    return _aa_of_quat(xp, q), _unit_bad(xp, q, SQ.QUAT_UNIT_CHECK), _inf(xp, q, 1)
+    return _aa_of_quat(xp, q), unit_bad(xp, q, SQ.QUAT_UNIT_CHECK), has_inf(xp, q, 1)
 
 
 @implements("quat.to_axis_angle")
@@ -261,12 +261,12 @@ def quat_to_axis_angle(q):
     (e_x for v = 0)."""
     xp, (q,) = asarrays(q=q)
     need_shape("q", q, (4,))
-    out, bad, iq = _run(xp, _q_to_aa_core, q)
-    return _checked(xp, out, [(iq, "q", FINITE_RULE), (bad, "q", unit_rule("q"))])
+    out, bad, iq = run_core(xp, _q_to_aa_core, q)
+    return reject_each(xp, out, [(iq, "q", FINITE_RULE), (bad, "q", unit_rule("q"))])
 
 
-def _aa_from_matrix_core(xp, R):
-    q, bad, iR = _from_matrix_core(xp, R)
+def aa_from_matrix_core(xp, R):
+    q, bad, iR = from_matrix_core(xp, R)
     return _aa_of_quat(xp, q), bad, iR
 
 
@@ -276,8 +276,8 @@ def axis_angle_from_matrix(R):
     [0, pi], via quat.from_matrix (Newton-Schulz step, Shepperd's branch): accurate at 0 and pi."""
     xp, (R,) = asarrays(R=R)
     need_shape("R", R, (3, 3))
-    out, bad, iR = _run(xp, _aa_from_matrix_core, R)
-    return _checked(xp, out, [(iR, "R", FINITE_RULE), (bad, "R", SQ.ROTATION_RULE)])
+    out, bad, iR = run_core(xp, aa_from_matrix_core, R)
+    return reject_each(xp, out, [(iR, "R", FINITE_RULE), (bad, "R", SQ.ROTATION_RULE)])
 
 
 def _rv_near_identity(xp, R):
@@ -296,17 +296,17 @@ def _rv_near_identity(xp, R):
     D = [[None] * 3 for _ in range(3)]
     for i in range(3):
         for j in range(i, 3):
-            hi, lo = _two_product(xp, R[..., 0, i], R[..., 0, j])
+            hi, lo = two_product(xp, R[..., 0, i], R[..., 0, j])
             for k in (1, 2):
-                q, e = _two_product(xp, R[..., k, i], R[..., k, j])
-                hi, f = _two_sum(xp, hi, q)
+                q, e = two_product(xp, R[..., k, i], R[..., k, j])
+                hi, f = two_sum(xp, hi, q)
                 lo = lo + (f + e)
             D[i][j] = D[j][i] = ((hi - 1) if i == j else hi) + lo  # hi - 1 exact (Sterbenz) near I
     C = [[0.5 * ((R[..., i, 0] * D[0][j] + R[..., i, 1] * D[1][j]) + R[..., i, 2] * D[2][j]) for j in range(3)]
          for i in range(3)]
 
     def skew(i, j):  # (R_ij - R_ji) - (C_ij - C_ji) as hi + lo
-        hi, lo = _two_sum(xp, R[..., i, j], -R[..., j, i])
+        hi, lo = two_sum(xp, R[..., i, j], -R[..., j, i])
         return _fast_two_sum(xp, hi, lo - (C[i][j] - C[j][i]))
 
     N = [skew(2, 1), skew(0, 2), skew(1, 0)]
@@ -320,8 +320,8 @@ def _rv_near_identity(xp, R):
     return xp.stack([hi * 0.5 + (lo * 0.5 + hi * d) for hi, lo in N], axis=-1), use
 
 
-def _rv_from_matrix_core(xp, R):
-    q, bad, iR = _from_matrix_core(xp, R)
+def rv_from_matrix_core(xp, R):
+    q, bad, iR = from_matrix_core(xp, R)
     near, use = _rv_near_identity(xp, R)
     return xp.where(use[..., None], near, _rv_from_quat(xp, q)), bad, iR
 
@@ -331,20 +331,20 @@ def rotvec_from_matrix(R):
     """r = theta a of a rotation matrix (checked), theta in [0, pi]; at pi either sign."""
     xp, (R,) = asarrays(R=R)
     need_shape("R", R, (3, 3))
-    out, bad, iR = _run(xp, _rv_from_matrix_core, R)
-    return _checked(xp, out, [(iR, "R", FINITE_RULE), (bad, "R", SQ.ROTATION_RULE)])
+    out, bad, iR = run_core(xp, rv_from_matrix_core, R)
+    return reject_each(xp, out, [(iR, "R", FINITE_RULE), (bad, "R", SQ.ROTATION_RULE)])
 
 
 # --- interpolation --------------------------------------------------------------------------------
 
-def _cross_accurate(xp, a, b):
+def cross_accurate(xp, a, b):
     """a x b with each component a_j b_k - a_k b_j from exact products: within 2u |c_i| plus u^2 of the
     products, so the direction of a x b stays right where it is tiny (nearly (anti)parallel a, b),
     where the plain cross product is rounding noise (u |a||b| absolute)."""
     out = []
     for i, j, k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
-        p1, e1 = _two_product(xp, a[..., j], b[..., k])
-        p2, e2 = _two_product(xp, a[..., k], b[..., j])
+        p1, e1 = two_product(xp, a[..., j], b[..., k])
+        p2, e2 = two_product(xp, a[..., k], b[..., j])
         out.append((p1 - p2) + (e1 - e2))
     return xp.stack(out, axis=-1)
 
@@ -352,7 +352,7 @@ def _cross_accurate(xp, a, b):
 def _plane(xp, a1, a2):
     """(phi, B, d): phi = atan2(|a1 x a2|, a1 . a2), B = a1 x a2 / |a1 x a2| (the defined perpendicular
     of a1 where a1 x a2 = 0), d = a1 . a2."""
-    c = _cross_accurate(xp, a1, a2)
+    c = cross_accurate(xp, a1, a2)
     # c scaled exactly before its norm: near antiparallel (or parallel) c . c underflows (|c| ~ 1e-23 in
     # float32) and a subnormal c . c has too few digits for a unit B. c's absolute error is a few eta where
     # partial products underflow (Dekker's error terms of subnormal products are not exact), so a c below
@@ -365,7 +365,7 @@ def _plane(xp, a1, a2):
     ns = _safe_sqrt(xp, cc, pos)
     d = lastdot(xp, a1, a2)
     phi = xp.atan2(xp.where(pos, ns * inv, xp.zeros_like(ns)), d)
-    B = xp.where(pos[..., None], sc / ns[..., None], _defined_perpendicular(xp, a1))
+    B = xp.where(pos[..., None], sc / ns[..., None], defined_perpendicular(xp, a1))
     B = xp.where(xp.isnan(cc)[..., None], c, B)
     return phi, B, d
 
@@ -386,7 +386,7 @@ def _interpolate_core(xp, a1, theta1, a2, theta2, k):
     batch = _batch(xp, (a1, 1), (theta1, 0), (a2, 1), (theta2, 0), (k, 0))
     a1b, a2b = xp.broadcast_to(a1, batch + (3,)), xp.broadcast_to(a2, batch + (3,))
     phi, B, d = _plane(xp, a1b, a2b)
-    w = _cross(xp, B, a1b)
+    w = plain_cross(xp, B, a1b)
     kb = xp.broadcast_to(k, batch)
     kp = kb * phi
     # phi <= pi/2 (d >= 0): the slerp weights sin((1 - k) phi) / sin phi = (1 - k) s1 and sin(k phi) / sin phi
@@ -412,8 +412,8 @@ def _interpolate_core(xp, a1, theta1, a2, theta2, k):
     out = xp.concat([tk[..., None], A], axis=-1)
     tol = unit_check_tolerance()
     kbad = (k < 0) | (k > 1)
-    return (out, _unit_bad(xp, a1, tol), _unit_bad(xp, a2, tol), kbad,
-            _inf(xp, a1, 1), _inf(xp, theta1, 0), _inf(xp, a2, 1), _inf(xp, theta2, 0), _inf(xp, k, 0))
+    return (out, unit_bad(xp, a1, tol), unit_bad(xp, a2, tol), kbad,
+            has_inf(xp, a1, 1), has_inf(xp, theta1, 0), has_inf(xp, a2, 1), has_inf(xp, theta2, 0), has_inf(xp, k, 0))
 
 
 @implements("axis_angle.interpolate")
@@ -426,10 +426,10 @@ def axis_angle_interpolate(a1, theta1, a2, theta2, k):
     xp, (a1, theta1, a2, theta2, k) = asarrays(a1=a1, theta1=theta1, a2=a2, theta2=theta2, k=k)
     need_shape("a1", a1, (3,))
     need_shape("a2", a2, (3,))
-    out, b1, b2, bk, i1, it1, i2, it2, ik = _run(xp, _interpolate_core, a1, theta1, a2, theta2, k)
-    return _checked(xp, out, [(i1, "a1", FINITE_RULE), (it1, "theta1", FINITE_RULE), (i2, "a2", FINITE_RULE),
-                              (it2, "theta2", FINITE_RULE), (ik, "k", FINITE_RULE), (b1, "a1", unit_rule("a1")),
-                              (b2, "a2", unit_rule("a2")), (bk, "k", S.K_RULE)])
+    out, b1, b2, bk, i1, it1, i2, it2, ik = run_core(xp, _interpolate_core, a1, theta1, a2, theta2, k)
+    return reject_each(xp, out, [(i1, "a1", FINITE_RULE), (it1, "theta1", FINITE_RULE), (i2, "a2", FINITE_RULE),
+                                 (it2, "theta2", FINITE_RULE), (ik, "k", FINITE_RULE), (b1, "a1", unit_rule("a1")),
+                                 (b2, "a2", unit_rule("a2")), (bk, "k", S.K_RULE)])
 
 
 # --- rotation.align -------------------------------------------------------------------------------
@@ -448,13 +448,13 @@ def _align_core(xp, a, b):
     pos = d >= 0
     ua = sa / xp.sqrt(lastdot(xp, sa, sa))[..., None]
     ub = sb / xp.sqrt(lastdot(xp, sb, sb))[..., None]
-    ch = _cross_accurate(xp, ua, ub)
+    ch = cross_accurate(xp, ua, ub)
     den = xp.where(pos, 1 + lastdot(xp, ua, ub), xp.ones_like(d))
     near = _rodrigues(xp, ch, xp.ones_like(d), 1 / den)
     R = xp.where(pos[..., None, None], near, rot)
     za = xp.all(a == 0, axis=-1)
     zb = xp.all(b == 0, axis=-1)
-    return R, za, zb, _inf(xp, a, 1), _inf(xp, b, 1)
+    return R, za, zb, has_inf(xp, a, 1), has_inf(xp, b, 1)
 
 
 @implements("rotation.align")
@@ -466,6 +466,6 @@ def rotation_align(a, b):
     xp, (a, b) = asarrays(a=a, b=b)
     need_shape("a", a, (3,))
     need_shape("b", b, (3,))
-    R, za, zb, ia, ib = _run(xp, _align_core, a, b)
-    return _checked(xp, R, [(za, "a", S.NONZERO_RULE), (zb, "b", S.NONZERO_RULE), (ia, "a", FINITE_RULE),
-                            (ib, "b", FINITE_RULE)])
+    R, za, zb, ia, ib = run_core(xp, _align_core, a, b)
+    return reject_each(xp, R, [(za, "a", S.NONZERO_RULE), (zb, "b", S.NONZERO_RULE), (ia, "a", FINITE_RULE),
+                               (ib, "b", FINITE_RULE)])

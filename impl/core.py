@@ -243,7 +243,7 @@ def lastdot(xp, a, b):
     return xp.sum(a * b, axis=-1)
 
 
-def _native(x):
+def native_library(x):
     """The array's own library where it has frexp/ldexp (numpy, jax.numpy, torch), else None."""
     if array_api_compat.is_torch_array(x):
         import torch
@@ -273,7 +273,7 @@ def constant(x):
 
 def frexp(xp, x):
     """(f, e) with x = f 2^e, f in [0.5, 1) (0, inf and NaN as the library gives them)."""
-    lib = _native(x)
+    lib = native_library(x)
     if lib is None:
         raise TypeError(f"no frexp for {type(x).__name__}")
     return lib.frexp(x)
@@ -286,7 +286,7 @@ def times_pow2(xp, x, E):
     result does not. Exact unless the result underflows: scaling up never loses a bit (a subnormal
     x included), and scaling down rounds only where the product is subnormal (eta / 2 a step).
     Multiplying rather than ldexp(x, E): torch 2.13's ldexp has a zero gradient for E < 0."""
-    lib = _native(x)
+    lib = native_library(x)
     fi = xp.finfo(x.dtype)
     emin = int(np.frexp(float(fi.smallest_normal))[1]) - 1  # -1022, -126
     emax = int(np.frexp(float(fi.max))[1]) - 1  # 1023, 127 (log2 of the maximum rounds up to 1024)
@@ -350,7 +350,7 @@ def _to_binade(xp, P):
             m = xp.maximum(m, A[..., i:i + 1])
     else:
         m = xp.max(A, axis=-1, keepdims=True)
-    lib = _native(P)
+    lib = native_library(P)
     if lib is not None:
         _, e = lib.frexp(m)  # m = f 2^e, f in [0.5, 1)
         ok = (m > 0) & xp.isfinite(m)

@@ -24,7 +24,7 @@ def dot(P, Q):
     return lastdot(xp, P, Q)
 
 
-def _cross(xp, P, Q):
+def cross_kernel(xp, P, Q):
     px, py, pz = P[..., 0], P[..., 1], P[..., 2]
     qx, qy, qz = Q[..., 0], Q[..., 1], Q[..., 2]
     return xp.stack([py * qz - pz * qy, pz * qx - px * qz, px * qy - py * qx], axis=-1)
@@ -36,7 +36,7 @@ def cross(P, Q):
     xp, (P, Q) = asarrays(P=P, Q=Q)
     need_shape("P", P, (3,))
     need_shape("Q", Q, (3,))
-    return _cross(xp, P, Q)
+    return cross_kernel(xp, P, Q)
 
 
 def _scaled(xp, P):
@@ -45,7 +45,7 @@ def _scaled(xp, P):
     return to_binade(xp, P)
 
 
-def _sqrt_sumsq(xp, s):
+def sqrt_sumsq(xp, s):
     """sqrt(sum s^2) with a gradient that stays finite at 0."""
     ss = lastdot(xp, s, s)
     pos = ss > 0
@@ -53,9 +53,9 @@ def _sqrt_sumsq(xp, s):
     return xp.where(pos, xp.sqrt(xp.where(pos, ss, xp.ones_like(ss))), ss * 0)
 
 
-def _norm(xp, P):
+def plain_norm(xp, P):
     s, inv = _scaled(xp, P)
-    return _sqrt_sumsq(xp, s) * inv
+    return sqrt_sumsq(xp, s) * inv
 
 
 # --- error-free transformations (Dekker, Knuth): IEEE +, -, * only, no FMA needed ----------------
@@ -68,7 +68,7 @@ def _split(xp, x):
     return hi, x - hi
 
 
-def _two_product(xp, x, y):
+def two_product(xp, x, y):
     """(p, e) with p = fl(x y) and p + e = x y exactly (Dekker; no FMA needed; an FMA contraction
     under jit gives the same e, the products of halves being exact)."""
     p = x * y
@@ -77,35 +77,35 @@ def _two_product(xp, x, y):
     return p, ((xh * yh - p) + xh * yl + xl * yh) + xl * yl
 
 
-def _two_square(xp, x):
-    """_two_product(x, x) with one split: (p, e), p = fl(x^2), p + e = x^2 exactly."""
+def two_square(xp, x):
+    """two_product(x, x) with one split: (p, e), p = fl(x^2), p + e = x^2 exactly."""
     p = x * x
     xh, xl = _split(xp, x)
     return p, ((xh * xh - p) + 2 * (xh * xl)) + xl * xl
 
 
-def _two_sum(xp, a, b):
+def two_sum(xp, a, b):
     """(s, e) with s = fl(a + b) and s + e = a + b exactly (Knuth: any order of magnitudes)."""
     s = a + b
     bb = s - a
     return s, (a - (s - bb)) + (b - bb)
 
 
-def _sumsq_dd(xp, s, p=None):
+def sumsq_dd(xp, s, p=None):
     """s . s over the last axis (3 components) as hi + lo, to about u^2 relative: the squares exact
     (two products; ``p``, if given, are they), their sum compensated."""
-    p = [_two_square(xp, s[..., i]) for i in range(3)] if p is None else p
-    h, l1 = _two_sum(xp, p[0][0], p[1][0])
-    h, l2 = _two_sum(xp, h, p[2][0])
+    p = [two_square(xp, s[..., i]) for i in range(3)] if p is None else p
+    h, l1 = two_sum(xp, p[0][0], p[1][0])
+    h, l2 = two_sum(xp, h, p[2][0])
     return h, (l1 + l2) + ((p[0][1] + p[1][1]) + p[2][1])
 
 
-def _sqrt_dd(xp, h, l, use):
+def sqrt_dd(xp, h, l, use):
     """(n, c): n = fl(sqrt(h)) and the Newton correction c = (h + l - n^2) / (2n) (h - n^2 from an
     exact square: h - fl(n^2) is exact), so n + c is sqrt(h + l) to about u^2. sqrt(1) where not
     ``use`` (h may be 0 there)."""
     n = xp.sqrt(xp.where(use, h, xp.ones_like(h)))
-    nn, ne = _two_square(xp, n)
+    nn, ne = two_square(xp, n)
     return n, (((h - nn) - ne) + l) / (2 * n)
 
 
@@ -119,9 +119,9 @@ def _norm_accurate(xp, P):
     plain = lastdot(xp, s, s)
     fin = xp.isfinite(plain)
     # rows with an inf or NaN: the plain sum's inf or NaN (the split of inf would be inf - inf)
-    h, l = _sumsq_dd(xp, xp.where(fin[..., None], s, xp.zeros_like(s)))
+    h, l = sumsq_dd(xp, xp.where(fin[..., None], s, xp.zeros_like(s)))
     pos = h > 0
-    n, c = _sqrt_dd(xp, h, l, pos)
+    n, c = sqrt_dd(xp, h, l, pos)
     # the gradient through n = sqrt(fl(s . s)) alone: c ~ u n only corrects the value
     return xp.where(fin, xp.where(pos, n + constant(c), h * 0), plain) * inv
 
@@ -141,12 +141,12 @@ def distance(A, B):
     xp, (A, B) = asarrays(A=A, B=B)
     need_shape("A", A, (3,))
     need_shape("B", B, (3,))
-    return _norm(xp, B - A)
+    return plain_norm(xp, B - A)
 
 
 def _unit(xp, P, name):
     s, _ = _scaled(xp, P)
-    n = _sqrt_sumsq(xp, s)
+    n = sqrt_sumsq(xp, s)
     safe = xp.where(n == 0, xp.ones_like(n), n)  # NaN stays NaN
     return reject(xp, n == 0, s / safe[..., None], name, "must be a nonzero vector (the zero vector has no direction)")
 
@@ -168,8 +168,8 @@ def angle(P, Q):
     need_shape("Q", Q, (3,))
     p, _ = _scaled(xp, P)
     q, _ = _scaled(xp, Q)
-    c = _cross(xp, p, q)
-    result = xp.atan2(_norm(xp, c), lastdot(xp, p, q))
+    c = cross_kernel(xp, p, q)
+    result = xp.atan2(plain_norm(xp, c), lastdot(xp, p, q))
     rule = "must be a nonzero vector (no angle with the zero vector)"
     result = reject(xp, xp.all(P == 0, axis=-1), result, "P", rule)
     return reject(xp, xp.all(Q == 0, axis=-1), result, "Q", rule)

@@ -18,13 +18,13 @@ from cgconform.spec.planes import unit_rule
 from cgconform.spec.transforms import ORTHO_TOL
 
 from .core import asarrays, implements, need_shape, reject, unit_roundoff
-from .quaternions import _det3, _mul, _unit_bad
-from .transforms import _matmul, _rotation_rows
+from .quaternions import det3, hamilton_product, unit_bad
+from .transforms import matmul, rotation_rows
 
 __all__ = ["euler_to_matrix", "euler_to_quat", "euler_from_matrix", "euler_from_quat"]
 
 
-def _axes(seq):
+def parse_seq(seq):
     """(i, j, k, intrinsic), or a DomainError naming seq."""
     parsed = S.axes_of(seq)
     if parsed is None:
@@ -34,7 +34,7 @@ def _axes(seq):
 
 def _order(seq, angles):
     """The (axis, angle) factors of the product, left to right."""
-    i, j, k, intrinsic = _axes(seq)
+    i, j, k, intrinsic = parse_seq(seq)
     f = [("xyz"[n], angles[..., m]) for m, n in enumerate((i, j, k))]
     return f if intrinsic else f[::-1]
 
@@ -45,8 +45,8 @@ def euler_to_matrix(angles, seq):
     applied first, about the fixed x axis); likewise for the other 22 conventions."""
     xp, (angles,) = asarrays(angles=angles)
     need_shape("angles", angles, (3,))
-    A, B, C = [_rotation_rows(xp, ax, t, 3) for ax, t in _order(seq, angles)]
-    return _matmul(xp, _matmul(xp, A, B), C)
+    A, B, C = [rotation_rows(xp, ax, t, 3) for ax, t in _order(seq, angles)]
+    return matmul(xp, matmul(xp, A, B), C)
 
 
 def _axis_quat(xp, axis, t):
@@ -64,7 +64,7 @@ def euler_to_quat(angles, seq):
     xp, (angles,) = asarrays(angles=angles)
     need_shape("angles", angles, (3,))
     a, b, c = [_axis_quat(xp, ax, t) for ax, t in _order(seq, angles)]
-    return _mul(xp, _mul(xp, a, b), c)
+    return hamilton_product(xp, hamilton_product(xp, a, b), c)
 
 
 # --- rotation -> angles ----------------------------------------------------------------------------
@@ -125,20 +125,20 @@ def _intrinsic(xp, P, i, j, k3, zero_first, lock_tol=S.LOCK_TOL):
     return a, b, c
 
 
-def _wrap(xp, a):
+def wrap_pi(xp, a):
     """atan2's -fl(pi) (y = -0 or tiny negative, x < 0) to +fl(pi): the outer angles lie in (-pi, pi],
     and -fl(pi) is below -pi in float32 and within 2u of -pi (the same turn as +pi) in float64."""
     pi_f = xp.asarray(math.pi, dtype=a.dtype)
     return xp.where(a <= -pi_f, -a, a)
 
 
-def _extract(xp, P, seq, lock_tol=S.LOCK_TOL):
-    i, j, k, intrinsic = _axes(seq)
+def extract_angles(xp, P, seq, lock_tol=S.LOCK_TOL):
+    i, j, k, intrinsic = parse_seq(seq)
     if intrinsic:
         a, b, c = _intrinsic(xp, P, i, j, k, False, lock_tol)
     else:  # extrinsic (a, b, c) = intrinsic reversed sequence (c, b, a); the lock zeroes our third angle
         c, b, a = _intrinsic(xp, P, k, j, i, True, lock_tol)
-    return xp.stack([_wrap(xp, a), b, _wrap(xp, c)], axis=-1)
+    return xp.stack([wrap_pi(xp, a), b, wrap_pi(xp, c)], axis=-1)
 
 
 @implements("euler.from_matrix")
@@ -150,17 +150,17 @@ def euler_from_matrix(R, seq):
     of R's orthogonal polar factor to second order, and so is its gradient), then the atan2 forms."""
     xp, (R,) = asarrays(R=R)
     need_shape("R", R, (3, 3))
-    _axes(seq)
-    G = _matmul(xp, xp.matrix_transpose(R), R)
+    parse_seq(seq)
+    G = matmul(xp, xp.matrix_transpose(R), R)
     eye = xp.eye(3, dtype=R.dtype)
     u = unit_roundoff(xp, R.dtype)
-    bad = xp.any(xp.abs(G - eye) > ORTHO_TOL * u, axis=(-2, -1)) | (_det3(xp, R) <= 0)
+    bad = xp.any(xp.abs(G - eye) > ORTHO_TOL * u, axis=(-2, -1)) | (det3(xp, R) <= 0)
     bad = bad & ~xp.any(xp.isnan(R), axis=(-2, -1))
-    P = _matmul(xp, R, 3 * eye - G) * 0.5
-    return reject(xp, bad, _extract(xp, P, seq), "R", SQ.ROTATION_RULE)
+    P = matmul(xp, R, 3 * eye - G) * 0.5
+    return reject(xp, bad, extract_angles(xp, P, seq), "R", SQ.ROTATION_RULE)
 
 
-def _quat_rotation(xp, q):
+def quat_rotation(xp, q):
     """R(q) / (q . q), the rotation of q / |q| exactly (homogeneous in q)."""
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     n = w * w + x * x + y * y + z * z
@@ -177,6 +177,6 @@ def euler_from_quat(q, seq):
     canonical ranges; q and -q give the same angles; in gimbal lock the third angle is 0."""
     xp, (q,) = asarrays(q=q)
     need_shape("q", q, (4,))
-    _axes(seq)
-    bad = _unit_bad(xp, q, SQ.QUAT_UNIT_CHECK)
-    return reject(xp, bad, _extract(xp, _quat_rotation(xp, q), seq), "q", unit_rule("q"))
+    parse_seq(seq)
+    bad = unit_bad(xp, q, SQ.QUAT_UNIT_CHECK)
+    return reject(xp, bad, extract_angles(xp, quat_rotation(xp, q), seq), "q", unit_rule("q"))

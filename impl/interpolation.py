@@ -13,23 +13,23 @@ from cgconform.spec.planes import unit_rule
 from cgconform.spec.quaternions import QUAT_UNIT_CHECK
 from cgconform.spec.transforms import FINITE_RULE
 
-from .core import asarrays, implements, is_traced, lastdot, need_shape
-from .quaternions import _binade, _checked as _checked_each, _inf, _unit_bad
+from .core import asarrays, implements, is_traced, lastdot, need_shape, to_binade
+from .quaternions import has_inf, reject_each, unit_bad
 
 
 def _checked(xp, out, checks):
-    """quaternions._checked, with one device sync in the common case: eagerly, the masks are first
+    """quaternions.reject_each, with one device sync in the common case: eagerly, the masks are first
     reduced together and looked at one by one (raising for the first broken rule) only if any is set
     (eager jax pays per operation and per sync); under tracing every mask gives NaN as before."""
     if is_traced(out) or any(is_traced(m) for m, _, _ in checks):
-        return _checked_each(xp, out, checks)
+        return reject_each(xp, out, checks)
     flag = None
     for m, _, _ in checks:
         f = xp.any(m)
         flag = f if flag is None else flag | f
     if flag is None or not bool(flag):
         return out
-    return _checked_each(xp, out, checks)
+    return reject_each(xp, out, checks)
 
 __all__ = ["slerp", "bezier_cubic", "bezier_de_casteljau", "bezier_derivative", "bisect", "double",
            "bezier_controls", "sph_bezier"]
@@ -60,7 +60,7 @@ def _safe_norm(xp, v):
     return xp.where(pos, xp.sqrt(xp.where(pos, s, xp.ones_like(s))), s * 0)
 
 
-def _slerp(xp, q1, q2, u):
+def slerp_unchecked(xp, q1, q2, u):
     """The shorter-arc slerp, unchecked: q2 negated where q1 . q2 < 0 (0 keeps it), theta = 2 atan2(
     |q1 - q2'|, |q1 + q2'|), weights a sinc(a theta) / sinc(theta) with a = 1 - u and u. u broadcasts
     against the quaternions' batch. The two norms and the three sincs are each one stacked call
@@ -85,9 +85,9 @@ def _u_bad(xp, u):
 def _unit_checks(xp, named):
     checks = []
     for name, q in named:
-        checks.append((_unit_bad(xp, q, QUAT_UNIT_CHECK), name, unit_rule(name)))
+        checks.append((unit_bad(xp, q, QUAT_UNIT_CHECK), name, unit_rule(name)))
     for name, q in named:
-        checks.append((_inf(xp, q, 1), name, FINITE_RULE))
+        checks.append((has_inf(xp, q, 1), name, FINITE_RULE))
     return checks
 
 
@@ -99,9 +99,9 @@ def slerp(q1, q2, u):
     need_shape("q1", q1, (4,))
     need_shape("q2", q2, (4,))
     need_shape("u", u, ())
-    out = _slerp(xp, q1, q2, u)
+    out = slerp_unchecked(xp, q1, q2, u)
     return _checked(xp, out, _unit_checks(xp, [("q1", q1), ("q2", q2)])
-                    + [(_u_bad(xp, u), "u", S.U_RULE), (_inf(xp, u, 0), "u", FINITE_RULE)])
+                    + [(_u_bad(xp, u), "u", S.U_RULE), (has_inf(xp, u, 0), "u", FINITE_RULE)])
 
 
 # --- Euclidean Bezier ---------------------------------------------------------------------------------
@@ -115,8 +115,8 @@ def _lerp(a, b, u, v):
 
 
 def _point_checks(xp, points, u):
-    return [(_u_bad(xp, u), "u", S.U_RULE), (_inf(xp, points, 2), "points", FINITE_RULE),
-            (_inf(xp, u, 0), "u", FINITE_RULE)]
+    return [(_u_bad(xp, u), "u", S.U_RULE), (has_inf(xp, points, 2), "points", FINITE_RULE),
+            (has_inf(xp, u, 0), "u", FINITE_RULE)]
 
 
 def _points_u(points, u):
@@ -169,7 +169,7 @@ def _bisect(xp, p, q):
     """(p + q) / |p + q|, p + q scaled exactly to max |s_i| in [1, 2) first; also the mask p + q = 0."""
     s = p + q
     zero = xp.all(s == 0, axis=-1)
-    scaled, _ = _binade(xp, s)
+    scaled, _ = to_binade(xp, s)
     n = _safe_norm(xp, scaled)
     n = xp.where(n > 0, n, xp.asarray(float("nan"), dtype=n.dtype))
     return scaled / n[..., None], zero
@@ -213,7 +213,7 @@ def bezier_controls(q_prev, q, q_next):
     # both 1/3 slerps from q as one stacked call
     qq = xp.stack(xp.broadcast_arrays(q, q), axis=-2)
     third = xp.asarray(1.0 / 3.0, dtype=qq.dtype)
-    out = _slerp(xp, qq, xp.stack(xp.broadcast_arrays(a, b), axis=-2), third)
+    out = slerp_unchecked(xp, qq, xp.stack(xp.broadcast_arrays(a, b), axis=-2), third)
     checks = _unit_checks(xp, [("q_prev", q_prev), ("q", q), ("q_next", q_next)])
     nan = xp.any(xp.isnan(q_prev) | xp.isnan(q) | xp.isnan(q_next), axis=-1)
     return _checked(xp, out, checks[:3] + [(zero & ~nan, "q_next", S.CONTROL_RULE)] + checks[3:])
@@ -231,15 +231,15 @@ def sph_bezier(q0, a, b, q1, u):
     w = u[..., None]
     R = P
     while R.shape[-2] > 1:
-        R = _slerp(xp, R[..., :-1, :], R[..., 1:, :], w)
+        R = slerp_unchecked(xp, R[..., :-1, :], R[..., 1:, :], w)
     out = R[..., 0, :]
     names = ("q0", "a", "b", "q1")
     if not (is_traced(out) or is_traced(P)):
         # the four unit checks as one on the stack; the named checks run only if something is wrong
-        quick = (xp.any(_unit_bad(xp, P, QUAT_UNIT_CHECK)) | xp.any(xp.isinf(P)) | xp.any(_u_bad(xp, u))
+        quick = (xp.any(unit_bad(xp, P, QUAT_UNIT_CHECK)) | xp.any(xp.isinf(P)) | xp.any(_u_bad(xp, u))
                  | xp.any(xp.isinf(u)))
         if not bool(quick):
             return out
     checks = _unit_checks(xp, list(zip(names, (q0, a, b, q1))))
-    return _checked_each(xp, out, checks[:4] + [(_u_bad(xp, u), "u", S.U_RULE)] + checks[4:]
-                         + [(_inf(xp, u, 0), "u", FINITE_RULE)])
+    return reject_each(xp, out, checks[:4] + [(_u_bad(xp, u), "u", S.U_RULE)] + checks[4:]
+                       + [(has_inf(xp, u, 0), "u", FINITE_RULE)])

@@ -10,7 +10,7 @@ from cgconform.spec.errors import DomainError
 from cgconform.spec.planes import contains_tolerance, convex_tolerance, unit_check_tolerance, unit_rule
 
 from .core import asarrays, implements, is_traced, lastdot, need_shape, reject, to_binade, unit_roundoff
-from .euclid import _cross, _norm
+from .euclid import cross_kernel, plain_norm
 
 __all__ = ["plane_point", "plane_residual", "plane_contains", "line_explicit", "polygon_convex",
            "mirror_about_normal", "reflect", "plane_point_distance", "line_point_distance"]
@@ -210,4 +210,4 @@ def line_point_distance(Q, B, w):
     xp, (Q, B, w) = asarrays(Q=Q, B=B, w=w)
     for name, x in (("Q", Q), ("B", B), ("w", w)):
         need_shape(name, x, (3,))
-    return _need_unit(xp, w, "w", _norm(xp, _cross(xp, w, Q - B)))
+    return _need_unit(xp, w, "w", plain_norm(xp, cross_kernel(xp, w, Q - B)))

@@ -13,8 +13,8 @@ import numpy as np
 
 from cgconform.spec.projections import FAR_RULE, LOOK_AT_REJECT, NEAR_RULE, SIZE_RULES, UP_RULE, pi_below
 
-from .core import _native, asarrays, implements, lastdot, need_shape, reject, to_binade, unit_roundoff
-from .euclid import _cross, _sqrt_sumsq
+from .core import asarrays, implements, lastdot, native_library, need_shape, reject, to_binade, unit_roundoff
+from .euclid import cross_kernel, sqrt_sumsq
 
 __all__ = ["perspective_project", "perspective_matrix", "parallel_project", "parallel_matrix", "look_at",
            "frustum", "frustum_zo", "perspective", "ortho", "ortho_zo", "viewport", "pixel"]
@@ -46,7 +46,7 @@ def _bits(xp, dtype):
 def _split(xp, x):
     """x = m 2^e exactly, |m| in [1, 2) (m = 0 for x = 0): m by multiplying with two normal powers
     of two (gradients flow; torch's ldexp has none for negative exponents), e an integer array."""
-    lib = _native(x)
+    lib = native_library(x)
     _, e = lib.frexp(x)
     ok = (x != 0) & xp.isfinite(x)
     E = xp.where(ok, e - 1, xp.zeros_like(e))
@@ -69,7 +69,7 @@ def _pow2(xp, lib, like, K):
 
 def _mul_div(xp, x, d, z):
     """x d / z, right wherever it is representable: (m_x m_d) / m_z in [1/2, 4), then 2^K."""
-    lib = _native(x)
+    lib = native_library(x)
     mx, ex = _split(xp, x)
     md, ed = _split(xp, d)
     mz, ez = _split(xp, z)
@@ -147,7 +147,7 @@ def parallel_matrix(d):
 
 def _direction(xp, v):
     s, _ = to_binade(xp, v)
-    n = _sqrt_sumsq(xp, s)
+    n = sqrt_sumsq(xp, s)
     return s / xp.where(n == 0, xp.ones_like(n), n)[..., None]
 
 
@@ -177,11 +177,11 @@ def look_at(eye, target, up):
     D, eye_b, up = xp.broadcast_arrays(D, eye, up)
     f = _direction(xp, D)
     ups, _ = to_binade(xp, up)
-    c = _cross(xp, f, ups)
+    c = cross_kernel(xp, f, ups)
     u = unit_roundoff(xp, D.dtype)
     bad_up = lastdot(xp, c, c) <= (LOOK_AT_REJECT * u) ** 2 * lastdot(xp, ups, ups)
     s = _direction(xp, c)
-    v = _cross(xp, s, f)
+    v = cross_kernel(xp, s, f)
     o, l = xp.zeros_like(D[..., 0]), xp.ones_like(D[..., 0])
     rows = [[s[..., 0], s[..., 1], s[..., 2], -lastdot(xp, s, eye_b)],
             [v[..., 0], v[..., 1], v[..., 2], -lastdot(xp, v, eye_b)],

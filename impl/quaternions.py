@@ -18,19 +18,17 @@ from cgconform.spec.transforms import FINITE_RULE
 
 from .core import (asarrays, assemble, exact_jit, frexp, implements, is_traced, lastdot, need_shape, reject, times_pow2,
                    to_binade, unit_roundoff)
-from .transforms import _matmul
+from .transforms import matmul
 
 __all__ = ["quat_mul", "quat_conjugate", "quat_norm", "quat_inverse", "quat_from_axis_angle", "quat_rotate",
            "quat_to_matrix", "quat_from_matrix"]
 
-_binade = to_binade  # the name other chapters import
 
-
-def _run(xp, core, *arrays):
+def run_core(xp, core, *arrays):
     return core(xp, *arrays)
 
 
-def _inf(xp, x, core):
+def has_inf(xp, x, core):
     """True where x (core dimensions ``core``) has an infinite entry."""
     inf = xp.isinf(x)
     if not is_traced(inf) and not bool(xp.any(inf)):
@@ -38,7 +36,7 @@ def _inf(xp, x, core):
     return xp.any(inf, axis=tuple(range(-core, 0))) if core else inf
 
 
-def _checked(xp, out, checks):
+def reject_each(xp, out, checks):
     """Apply reject for each (mask, argument, rule), in order."""
     for bad, name, rule in checks:
         out = reject(xp, bad, out, name, rule)
@@ -49,7 +47,7 @@ def _parts(q):
     return q[..., 0], q[..., 1], q[..., 2], q[..., 3]
 
 
-def _mul(xp, p, q):
+def hamilton_product(xp, p, q):
     a0, a1, a2, a3 = _parts(p)
     b0, b1, b2, b3 = _parts(q)
     return xp.stack([a0 * b0 - a1 * b1 - a2 * b2 - a3 * b3,
@@ -59,7 +57,7 @@ def _mul(xp, p, q):
 
 
 def _mul_core(xp, p, q):
-    return _mul(xp, p, q), _inf(xp, p, 1), _inf(xp, q, 1)
+    return hamilton_product(xp, p, q), has_inf(xp, p, 1), has_inf(xp, q, 1)
 
 
 @implements("quat.mul")
@@ -68,8 +66,8 @@ def quat_mul(p, q):
     xp, (p, q) = asarrays(p=p, q=q)
     need_shape("p", p, (4,))
     need_shape("q", q, (4,))
-    out, ip, iq = _run(xp, _mul_core, p, q)
-    return _checked(xp, out, [(ip, "p", FINITE_RULE), (iq, "q", FINITE_RULE)])
+    out, ip, iq = run_core(xp, _mul_core, p, q)
+    return reject_each(xp, out, [(ip, "p", FINITE_RULE), (iq, "q", FINITE_RULE)])
 
 
 def _conj(xp, q):
@@ -77,7 +75,7 @@ def _conj(xp, q):
 
 
 def _conj_core(xp, q):
-    return _conj(xp, q), _inf(xp, q, 1)
+    return _conj(xp, q), has_inf(xp, q, 1)
 
 
 @implements("quat.conjugate")
@@ -85,8 +83,8 @@ def quat_conjugate(q):
     """q* = [w, -x, -y, -z]."""
     xp, (q,) = asarrays(q=q)
     need_shape("q", q, (4,))
-    out, iq = _run(xp, _conj_core, q)
-    return _checked(xp, out, [(iq, "q", FINITE_RULE)])
+    out, iq = run_core(xp, _conj_core, q)
+    return reject_each(xp, out, [(iq, "q", FINITE_RULE)])
 
 
 def _sqrt_pos(xp, ss):
@@ -96,7 +94,7 @@ def _sqrt_pos(xp, ss):
 
 def _norm_core(xp, q):
     s, inv = to_binade(xp, q)
-    return _sqrt_pos(xp, lastdot(xp, s, s)) * inv, _inf(xp, q, 1)
+    return _sqrt_pos(xp, lastdot(xp, s, s)) * inv, has_inf(xp, q, 1)
 
 
 @implements("quat.norm")
@@ -104,8 +102,8 @@ def quat_norm(q):
     """|q| = sqrt(w^2 + x^2 + y^2 + z^2), q scaled exactly to max |q_i| in [1, 2) first."""
     xp, (q,) = asarrays(q=q)
     need_shape("q", q, (4,))
-    out, iq = _run(xp, _norm_core, q)
-    return _checked(xp, out, [(iq, "q", FINITE_RULE)])
+    out, iq = run_core(xp, _norm_core, q)
+    return reject_each(xp, out, [(iq, "q", FINITE_RULE)])
 
 
 def _inverse_core(xp, q):
@@ -120,7 +118,7 @@ def _inverse_core(xp, q):
         return times_pow2(xp, y, -(e - 1)[..., None] * xp.ones_like(y, dtype=e.dtype))
 
     out = exact_jit(xp, "quat_scale_back", scale_back, y, inv)
-    return out, zero, _inf(xp, q, 1)
+    return out, zero, has_inf(xp, q, 1)
 
 
 @implements("quat.inverse")
@@ -128,11 +126,11 @@ def quat_inverse(q):
     """q^-1 = q* / |q|^2, as s* / (s . s) 2^-E with q = s 2^E exactly; the zero quaternion raises."""
     xp, (q,) = asarrays(q=q)
     need_shape("q", q, (4,))
-    out, zero, iq = _run(xp, _inverse_core, q)
-    return _checked(xp, out, [(zero, "q", S.ZERO_RULE), (iq, "q", FINITE_RULE)])
+    out, zero, iq = run_core(xp, _inverse_core, q)
+    return reject_each(xp, out, [(zero, "q", S.ZERO_RULE), (iq, "q", FINITE_RULE)])
 
 
-def _unit_bad(xp, q, tol):
+def unit_bad(xp, q, tol):
     u = unit_roundoff(xp, q.dtype)
     return xp.abs(lastdot(xp, q, q) - 1) > tol * u
 
@@ -143,7 +141,7 @@ def _aa_core(xp, axis, angle):
     batch = tuple(xp.broadcast_arrays(axis[..., 0], h)[0].shape)
     a = xp.broadcast_to(axis, batch + (3,))
     out = xp.concat([xp.broadcast_to(c, batch)[..., None], xp.broadcast_to(s, batch)[..., None] * a], axis=-1)
-    return out, _unit_bad(xp, axis, unit_check_tolerance()), _inf(xp, axis, 1), _inf(xp, angle, 0)
+    return out, unit_bad(xp, axis, unit_check_tolerance()), has_inf(xp, axis, 1), has_inf(xp, angle, 0)
 
 
 @implements("quat.from_axis_angle")
@@ -151,12 +149,12 @@ def quat_from_axis_angle(axis, angle):
     """[cos(angle/2), sin(angle/2) axis] for a unit axis (checked, never normalised)."""
     xp, (axis, angle) = asarrays(axis=axis, angle=angle)
     need_shape("axis", axis, (3,))
-    out, bad, ia, it = _run(xp, _aa_core, axis, angle)
-    return _checked(xp, out, [(bad, "axis", unit_rule("axis")), (ia, "axis", FINITE_RULE),
-                              (it, "angle", FINITE_RULE)])
+    out, bad, ia, it = run_core(xp, _aa_core, axis, angle)
+    return reject_each(xp, out, [(bad, "axis", unit_rule("axis")), (ia, "axis", FINITE_RULE),
+                                 (it, "angle", FINITE_RULE)])
 
 
-def _cross(xp, a, b):
+def plain_cross(xp, a, b):
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     return xp.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
@@ -165,9 +163,9 @@ def _cross(xp, a, b):
 def _rotate_core(xp, q, v):
     s, inv = to_binade(xp, v)
     w, u = q[..., :1], q[..., 1:]
-    t = 2 * _cross(xp, u, s)
-    r = (s + w * t + _cross(xp, u, t)) * inv[..., None]
-    return r, _unit_bad(xp, q, S.QUAT_UNIT_CHECK), _inf(xp, q, 1), _inf(xp, v, 1)
+    t = 2 * plain_cross(xp, u, s)
+    r = (s + w * t + plain_cross(xp, u, t)) * inv[..., None]
+    return r, unit_bad(xp, q, S.QUAT_UNIT_CHECK), has_inf(xp, q, 1), has_inf(xp, v, 1)
 
 
 @implements("quat.rotate")
@@ -177,8 +175,8 @@ def quat_rotate(q, v):
     xp, (q, v) = asarrays(q=q, v=v)
     need_shape("q", q, (4,))
     need_shape("v", v, (3,))
-    r, bad, iq, iv = _run(xp, _rotate_core, q, v)
-    return _checked(xp, r, [(bad, "q", unit_rule("q")), (iq, "q", FINITE_RULE), (iv, "v", FINITE_RULE)])
+    r, bad, iq, iv = run_core(xp, _rotate_core, q, v)
+    return reject_each(xp, r, [(bad, "q", unit_rule("q")), (iq, "q", FINITE_RULE), (iv, "v", FINITE_RULE)])
 
 
 def _to_matrix(xp, q):
@@ -191,7 +189,7 @@ def _to_matrix(xp, q):
 
 
 def _to_matrix_core(xp, q):
-    return _to_matrix(xp, q), _unit_bad(xp, q, S.QUAT_UNIT_CHECK), _inf(xp, q, 1)
+    return _to_matrix(xp, q), unit_bad(xp, q, S.QUAT_UNIT_CHECK), has_inf(xp, q, 1)
 
 
 @implements("quat.to_matrix")
@@ -199,13 +197,13 @@ def quat_to_matrix(q):
     """The rotation matrix (column vectors, p' = R p) of a unit q (checked, never normalised)."""
     xp, (q,) = asarrays(q=q)
     need_shape("q", q, (4,))
-    R, bad, iq = _run(xp, _to_matrix_core, q)
-    return _checked(xp, R, [(bad, "q", unit_rule("q")), (iq, "q", FINITE_RULE)])
+    R, bad, iq = run_core(xp, _to_matrix_core, q)
+    return reject_each(xp, R, [(bad, "q", unit_rule("q")), (iq, "q", FINITE_RULE)])
 
 
-def _det3(xp, R):
+def det3(xp, R):
     """det R = R_0 . (R_1 x R_2) (rows)."""
-    return lastdot(xp, R[..., 0, :], _cross(xp, R[..., 1, :], R[..., 2, :]))
+    return lastdot(xp, R[..., 0, :], plain_cross(xp, R[..., 1, :], R[..., 2, :]))
 
 
 def _shepperd(xp, P):
@@ -232,14 +230,14 @@ def _shepperd(xp, P):
     return xp.where(xp.isnan(m)[..., None], xp.asarray(float("nan"), dtype=q.dtype), q)
 
 
-def _from_matrix_core(xp, R):
-    G = _matmul(xp, xp.matrix_transpose(R), R)
+def from_matrix_core(xp, R):
+    G = matmul(xp, xp.matrix_transpose(R), R)
     eye = xp.eye(3, dtype=R.dtype)
     u = unit_roundoff(xp, R.dtype)
-    bad = xp.any(xp.abs(G - eye) > ORTHO_TOL * u, axis=(-2, -1)) | (_det3(xp, R) <= 0)
-    P = _matmul(xp, R, 3 * eye - G) * 0.5
+    bad = xp.any(xp.abs(G - eye) > ORTHO_TOL * u, axis=(-2, -1)) | (det3(xp, R) <= 0)
+    P = matmul(xp, R, 3 * eye - G) * 0.5
     q = _shepperd(xp, P)
-    return q, bad & ~xp.any(xp.isnan(R), axis=(-2, -1)), _inf(xp, R, 2)
+    return q, bad & ~xp.any(xp.isnan(R), axis=(-2, -1)), has_inf(xp, R, 2)
 
 
 @implements("quat.from_matrix")
@@ -253,5 +251,5 @@ def quat_from_matrix(R):
     180-degree turns included."""
     xp, (R,) = asarrays(R=R)
     need_shape("R", R, (3, 3))
-    q, bad, iR = _run(xp, _from_matrix_core, R)
-    return _checked(xp, q, [(bad, "R", S.ROTATION_RULE), (iR, "R", FINITE_RULE)])
+    q, bad, iR = run_core(xp, from_matrix_core, R)
+    return reject_each(xp, q, [(bad, "R", S.ROTATION_RULE), (iR, "R", FINITE_RULE)])

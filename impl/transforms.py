@@ -76,7 +76,7 @@ def _last_row_bad(xp, M):
     return xp.any(_differs(xp, M[..., 3, :], want), axis=-1)
 
 
-def _matmul(xp, A, B):
+def matmul(xp, A, B):
     """A @ B by explicit dot products: bit-for-bit the same whatever the batch."""
     return xp.sum(A[..., :, :, None] * B[..., None, :, :], axis=-2)
 
@@ -87,7 +87,7 @@ def _matvec(xp, M, p):
 
 def _not_orthonormal(xp, R):
     """|R^T R - I| > ORTHO_TOL u somewhere (spec.transforms.ORTHO_TOL)."""
-    G = _matmul(xp, xp.matrix_transpose(R), R)
+    G = matmul(xp, xp.matrix_transpose(R), R)
     u = unit_roundoff(xp, R.dtype)
     return xp.any(xp.abs(G - xp.eye(3, dtype=R.dtype)) > S.ORTHO_TOL * u, axis=(-2, -1))
 
@@ -138,7 +138,7 @@ def compose(A, B):
     xp, (A, B) = asarrays(A=A, B=B)
     need_shape("A", A, (4, 4))
     need_shape("B", B, (4, 4))
-    return _matmul(xp, A, B)
+    return matmul(xp, A, B)
 
 
 # --- the elementary transforms ---------------------------------------------------------------------
@@ -205,11 +205,11 @@ def shear_cot(theta):
     return reject(xp, theta == 0, H, "theta", S.SHEAR_COT_RULE)
 
 
-def _rotation_rows(xp, axis, angle, size):
+def rotation_rows(xp, axis, angle, size):
     c, s = xp.cos(angle), xp.sin(angle)
     z = xp.zeros_like(angle)
     o = xp.ones_like(z)
-    i, j = S._plane_of(axis)
+    i, j = S.plane_of(axis)
     rows = [[o if r == q else z for q in range(size)] for r in range(size)]
     rows[i][i], rows[i][j], rows[j][i], rows[j][j] = c, -s, s, c
     return _assemble(xp, rows)
@@ -218,7 +218,7 @@ def _rotation_rows(xp, axis, angle, size):
 def _rotation(axis, size):
     def rot(angle):
         xp, (angle,) = asarrays(angle=angle)
-        return _rotation_rows(xp, axis, angle, size)
+        return rotation_rows(xp, axis, angle, size)
 
     rot.__name__ = f"rotate_{axis}" if size == 4 else f"rotation_{axis}"
     rot.__doc__ = (f"R_{axis}(angle), {size}x{size}: the active, right-handed rotation about the axis {axis}"

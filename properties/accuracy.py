@@ -300,7 +300,7 @@ def accuracy_law(formula_id: str, strategy, fixed=None, doc=""):
         fixed=fixed)(check)
 
 
-def _example_cases(formula: Formula, dtype):
+def example_cases(formula: Formula, dtype):
     cases = []
     for ex in formula.examples:
         case = {}
@@ -309,6 +309,8 @@ def _example_cases(formula: Formula, dtype):
             case[arg.name] = np.asarray(v, dtype=dtype) if not isinstance(v, str) and v is not None else v
         cases.append((case, ex))
     return cases
+
+
 
 
 def examples_law(formula_id: str, equivalents=None):
@@ -340,7 +342,7 @@ def examples_law(formula_id: str, equivalents=None):
 
     law("seed_examples", formula_id, None,
         "reproduces the seed's worked examples: " + "; ".join(sorted({e.source for e in formula.examples})),
-        fixed=lambda dtype: [dict(c, _example=i) for i, (c, _) in enumerate(_example_cases(formula, dtype))])(check)
+        fixed=lambda dtype: [dict(c, _example=i) for i, (c, _) in enumerate(example_cases(formula, dtype))])(check)
 
 
 def representable(formula: Formula, case: dict, example) -> bool:

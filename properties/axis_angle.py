@@ -34,10 +34,10 @@ from .accuracy import answer_set, component_bounds, oracle_of
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
                        flat, in_domain, nan_law, rejects_law, spec_bounds)
 from .law import Measured, OutOfDomain, Violation, dtype_of, law
-from .quaternions import _bad_axes, _tm_perturbation, not_rotations, not_unit_quaternions, rotation_matrices
+from .quaternions import bad_axis_cases, not_rotations, not_unit_quaternions, rotation_matrices, tm_perturbation
 from .quaternions import unit_quaternions as _unit_quaternions
 from .strategies import cast, pairs, unit_vectors, vectors
-from .transforms import _madd, _mabs, angles
+from .transforms import angles, mabs, madd
 
 PI = math.pi
 
@@ -224,7 +224,7 @@ def _tm_fixed(dtype):
 accuracy_law("axis_angle.to_matrix", _tm_cases, fixed=_tm_fixed)
 nan_law("axis_angle.to_matrix", _tm_cases)
 examples_law("axis_angle.to_matrix")
-rejects_law("axis_angle.to_matrix", lambda dtype: st.sampled_from(_bad_axes(dtype)), "axis", unit_rule("axis"))
+rejects_law("axis_angle.to_matrix", lambda dtype: st.sampled_from(bad_axis_cases(dtype)), "axis", unit_rule("axis"))
 
 
 def _tm(target, dt, axis, angle):
@@ -266,9 +266,9 @@ def _matches_quaternion(target, c):
         raise OutOfDomain("from_axis_angle's q is not unit to working precision")
     Rq = _call(target, "quat.to_matrix", q=q)
     Bq = _grid(spec_bounds("quat.to_matrix", target, dt, q=qf))
-    gap = _mabs([[as_mp(x) - as_mp(y) for x, y in zip(r1, r2)] for r1, r2 in
-                 zip(SQ._to_matrix(SQ._from_axis_angle(af, tf)), S._to_matrix(af, tf))])
-    bound = _madd(_madd(B, Bq), _madd(_tm_perturbation(qf, bq), gap))
+    gap = mabs([[as_mp(x) - as_mp(y) for x, y in zip(r1, r2)] for r1, r2 in
+                zip(SQ.to_matrix(SQ.from_axis_angle(af, tf)), S.to_matrix(af, tf))])
+    bound = madd(madd(B, Bq), madd(tm_perturbation(qf, bq), gap))
     return _compare(exact_of(R), exact_of(Rq), bound, "Rodrigues vs quat.to_matrix(quat.from_axis_angle)")
 
 
@@ -284,9 +284,9 @@ def _orthonormal(target, c):
     R, B = _tm(target, dt, axis, angle)
     Rf = exact_of(R)
     G = T.matmul(T.transpose(Rf), Rf)
-    Ex = S._to_matrix(af, tf)
+    Ex = S.to_matrix(af, tf)
     Gx = T.matmul(T.transpose(Ex), Ex)
-    A = _mabs(Rf)
+    A = mabs(Rf)
     Bm = [[as_mp(b) for b in row] for row in B]
     bound = [[sum((Bm[k][i] * A[k][j] + A[k][i] * Bm[k][j] + Bm[k][i] * Bm[k][j] for k in range(3)), MP.mpf(0))
               + abs(Gx[i][j] - (1 if i == j else 0)) for j in range(3)] for i in range(3)]
@@ -317,7 +317,7 @@ def _two_pi(target, c):
     af = exact_of(axis)
     K, K2 = S.skew(af), S.skew2(af)
     d = [[delta * (abs(as_mp(K[i][j])) + abs(as_mp(K2[i][j]))) for j in range(3)] for i in range(3)]
-    return _compare(exact_of(R1), exact_of(R2), _madd(_madd(B1, B2), d), "R(a, t) vs R(-a, 2 pi - t)")
+    return _compare(exact_of(R1), exact_of(R2), madd(madd(B1, B2), d), "R(a, t) vs R(-a, 2 pi - t)")
 
 
 # --- the log maps: axis_angle.from_matrix, rotvec.from_matrix -----------------------------------
@@ -339,7 +339,7 @@ def _special(dtype):
     for q in _NEAR_HALF_TURNS:  # the exact rational rotation I + (R(q) - I) / |q|^2, rounded once
         n = Fraction(sum(c * c for c in q))
         Ms.append([[float((i == j) + (e - (i == j)) / n) for j, e in enumerate(row)]
-                   for i, row in enumerate(SQ._to_matrix([Fraction(c) for c in q]))])
+                   for i, row in enumerate(SQ.to_matrix([Fraction(c) for c in q]))])
     return [{"R": cast(dtype, M)} for M in Ms]
 
 
@@ -374,7 +374,7 @@ def _aa_fm_candidates(want, ex):
 
 
 def _rv_fm_candidates(want, ex):
-    aa = S._aa_of_matrix(ex["R"])
+    aa = S.aa_of_matrix(ex["R"])
     return _rv_candidates(want, aa[0], aa[1:])
 
 
@@ -451,15 +451,15 @@ def _through_quaternion(target, c, direct, via, candidates, canonical):
 
 
 def _aa_members_of_matrix(ex):
-    want = S._aa_of_matrix(ex["R"])
+    want = S.aa_of_matrix(ex["R"])
     if want[0] == 0:
         raise OutOfDomain("theta = 0: any axis")
     return _aa_candidates(want)
 
 
 def _rv_members_of_matrix(ex):
-    aa = S._aa_of_matrix(ex["R"])
-    return _rv_candidates(S._rv_of_matrix(ex["R"]), aa[0], aa[1:])
+    aa = S.aa_of_matrix(ex["R"])
+    return _rv_candidates(S.rv_of_matrix(ex["R"]), aa[0], aa[1:])
 
 
 @law("matches_quaternion", ("axis_angle.from_matrix", "quat.to_axis_angle", "quat.from_matrix"), _fm_cases,
@@ -496,7 +496,7 @@ def _fm_round_trip(target, c):
     Bt = _grid(spec_bounds("rotvec.to_matrix", target, dt, r=rf))
     Bf = spec_bounds("rotvec.from_matrix", target, dt, **ex)
     Qp = SQ.polar_factor(ex["R"])
-    gap = _mabs([[to_mp(x) - y for x, y in zip(r1, r2)] for r1, r2 in zip(ex["R"], Qp)])
+    gap = mabs([[to_mp(x) - y for x, y in zip(r1, r2)] for r1, r2 in zip(ex["R"], Qp)])
     lip = MP.sqrt(2) * _norm2(Bf)
     bound = [[as_mp(Bt[i][j]) + lip + gap[i][j] for j in range(3)] for i in range(3)]
     return _compare(exact_of(R2), ex["R"], bound, "to_matrix(from_matrix(R)) vs R")
@@ -542,9 +542,9 @@ def _rv_diagram(target, c):
     B = _grid(spec_bounds("rotvec.to_matrix", target, dt, r=rf))
     Bq = _grid(spec_bounds("quat.to_matrix", target, dt, q=qf))
     bq = spec_bounds("rotvec.to_quat", target, dt, r=rf)
-    gap = _mabs([[as_mp(x) - as_mp(y) for x, y in zip(r1, r2)] for r1, r2 in
-                 zip(SQ._to_matrix(S._rv_to_quat(rf)), S._rv_to_matrix(rf))])
-    bound = _madd(_madd(B, Bq), _madd(_tm_perturbation(qf, bq), gap))
+    gap = mabs([[as_mp(x) - as_mp(y) for x, y in zip(r1, r2)] for r1, r2 in
+                zip(SQ.to_matrix(S.rv_to_quat(rf)), S.rv_to_matrix(rf))])
+    bound = madd(madd(B, Bq), madd(tm_perturbation(qf, bq), gap))
     return _compare(exact_of(R), exact_of(Rq), bound, "rotvec.to_matrix vs quat.to_matrix(rotvec.to_quat)")
 
 
@@ -749,8 +749,8 @@ def _inverts(target, c):
     b1 = spec_bounds("quat.to_axis_angle", target, dt, q=qf)
     b2 = spec_bounds("quat.from_axis_angle", target, dt, axis=af, angle=tf)
     aaf = exact_of(aa)
-    got = S._to_matrix(aaf[1:], aaf[0])
-    want = S._to_matrix(af, tf)
+    got = S.to_matrix(aaf[1:], aaf[0])
+    want = S.to_matrix(af, tf)
     gap = abs(_norm2(af) - 1) * 4 + abs(_norm2(aaf[1:]) - 1) * 4  # |K|, |K^2| grow with |a|
     e = 2 * MP.sqrt(2) * (_norm2(b1) + 2 * _norm2(b2)) + gap
     return _compare(got, want, [[e] * 3] * 3, "R(to_axis_angle(from_axis_angle(a, t))) vs R(a, t)")
@@ -787,7 +787,7 @@ nan_law("axis_angle.interpolate", _interp_cases)
 def _interp_bad(dtype):
     good = {"a1": cast(dtype, [1.0, 0, 0]), "theta1": cast(dtype, 0.5), "a2": cast(dtype, [0, 1.0, 0]),
             "theta2": cast(dtype, 1.0), "k": cast(dtype, 0.5)}
-    bad_axes = [b["axis"] for b in _bad_axes(dtype)]
+    bad_axes = [b["axis"] for b in bad_axis_cases(dtype)]
     return {"a1": [dict(good, a1=a) for a in bad_axes], "a2": [dict(good, a2=a) for a in bad_axes],
             "k": [dict(good, k=cast(dtype, k)) for k in (-0.5, 1.5, -2.0 ** -20, 1 + 2.0 ** -20, 1e30)]}
 

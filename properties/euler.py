@@ -34,9 +34,9 @@ from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, compon
                        examples_law, flat, flushes, nan_law, rejects_law, spec_bounds)
 from .accuracy import finite_or_out_of_domain as _finite
 from .law import OutOfDomain, Violation, dtype_of, law
-from .quaternions import _tm_perturbation, not_rotations, not_unit_quaternions, rotation_matrices, unit_quaternions
+from .quaternions import not_rotations, not_unit_quaternions, rotation_matrices, tm_perturbation, unit_quaternions
 from .strategies import cast
-from .transforms import _madd, _product_error, angles
+from .transforms import angles, madd, product_error
 
 SEQS = S.SEQUENCES
 INTRINSIC = S.AXIS_SEQUENCES
@@ -73,10 +73,12 @@ def _ranges(angles, seq, dt):
         raise Violation(f"{seq}: {np.asarray(angles).tolist()}: {bad}")
 
 
-def _lock_measure(angles, seq):
+def lock_measure_angles(angles, seq):
     """s = |cos b| (Tait-Bryan) or |sin b| (proper Euler) of exact (float) angles."""
     b = as_mp(to_fraction(angles[1]))
     return abs(MP.cos(b)) if S.is_tait_bryan(seq) else abs(MP.sin(b))
+
+
 
 
 def _np_matrix(angles, seq, lock=None):
@@ -252,7 +254,7 @@ def _elementary_product(target, c):
     dt = dtype_of(c)
     a, seq = c["angles"], c["seq"]
     M, B = _matrix(target, dt, a, seq)
-    facs = S._factors(list(range(3)), seq)  # (axis, index of the angle)
+    facs = S.rotation_factors(list(range(3)), seq)  # (axis, index of the angle)
     mats, bounds = [], []
     for ax, n in facs:
         t = cast(dt, a[n])
@@ -261,10 +263,10 @@ def _elementary_product(target, c):
         mats.append(exact_of(R))
         bounds.append(_grid(spec_bounds(f"rotation.{ax}", target, dt, angle=to_fraction(t))))
     AB = S.matmul(mats[0], mats[1])
-    eAB = _product_error(mats[0], bounds[0], mats[1], bounds[1])
+    eAB = product_error(mats[0], bounds[0], mats[1], bounds[1])
     P = S.matmul(AB, mats[2])
-    eP = _product_error(AB, eAB, mats[2], bounds[2])
-    return _compare(exact_of(M), P, _madd(B, eP), f"to_matrix vs R_{facs[0][0]} R_{facs[1][0]} R_{facs[2][0]}")
+    eP = product_error(AB, eAB, mats[2], bounds[2])
+    return _compare(exact_of(M), P, madd(B, eP), f"to_matrix vs R_{facs[0][0]} R_{facs[1][0]} R_{facs[2][0]}")
 
 
 def _reversal_fixed(dtype):
@@ -284,7 +286,7 @@ def _reversal(target, c):
     a, seq = c["angles"], c["seq"]
     M1, B1 = _matrix(target, dt, a, seq)
     M2, B2 = _matrix(target, dt, a[::-1].copy(), S.reversed_seq(seq))
-    return _compare(exact_of(M1), exact_of(M2), _madd(B1, B2), f"{seq} {a.tolist()} vs {S.reversed_seq(seq)} reversed")
+    return _compare(exact_of(M1), exact_of(M2), madd(B1, B2), f"{seq} {a.tolist()} vs {S.reversed_seq(seq)} reversed")
 
 
 def _lock_cases(dtype):
@@ -319,16 +321,16 @@ def _gimbal_lock(target, c):
         moved = cast(dt, [float(base[0]) + t, base[1], float(base[2]) - sigma * t])
         M0, B0 = _matrix(target, dt, base, seq)
         M1, B1 = _matrix(target, dt, moved, seq)
-        O0, O1 = S._to_matrix(exact_of(base), seq), S._to_matrix(exact_of(moved), seq)
+        O0, O1 = S.to_matrix(exact_of(base), seq), S.to_matrix(exact_of(moved), seq)
         gap = _msub(O1, O0)
         if away == 0.0:  # the oracle's own rank 2: only the rounding of a + t, c - sigma t and of b remain
             bf, mf = exact_of(base), exact_of(moved)
             da = abs(mf[0] - bf[0] - to_fraction(c["t"]))
             dc = abs(mf[2] - bf[2] + sigma * to_fraction(c["t"]))
             g = max(abs(x) for x in flat(gap))
-            if g > 2 * (da + dc) + 4 * abs(t) * _lock_measure(base, seq) + MP.mpf(2) ** -150:  # 200-bit oracle
+            if g > 2 * (da + dc) + 4 * abs(t) * lock_measure_angles(base, seq) + MP.mpf(2) ** -150:  # 200-bit oracle
                 raise AssertionError(f"the oracle is not locked at {base.tolist()} ({seq}): {float(g)}")
-        worst = max(worst, _compare(_msub(exact_of(M1), exact_of(M0)), gap, _madd(B0, B1),
+        worst = max(worst, _compare(_msub(exact_of(M1), exact_of(M0)), gap, madd(B0, B1),
                                     f"{seq}: to_matrix(a + t, b, c - {sigma} t) - to_matrix(a, b, c), b "
                                     f"{'at' if away == 0 else '0.5 from'} the lock"))
     return worst
@@ -413,7 +415,7 @@ def _matches_matrix(target, c):
     Rq = _call(target, "quat.to_matrix", q=q)
     Bq = _grid(spec_bounds("quat.to_matrix", target, dt, q=qf))
     M, B = _matrix(target, dt, a, seq)
-    bound = _madd(_madd(Bq, _tm_perturbation(qf, bq)), B)
+    bound = madd(madd(Bq, tm_perturbation(qf, bq)), B)
     return _compare(exact_of(Rq), exact_of(M), bound, "quat.to_matrix(to_quat(a)) vs to_matrix(a)")
 
 
@@ -502,7 +504,7 @@ def euler_set_judge(got, seq, dtype, want, tol, rotation, rotation_tol, outer_ju
     rotation_tol of ``rotation`` (geodesic), the middle angle within tol[1], the outer ones (mod 2 pi)
     within theirs where outer_judged. The worst ratio; Violation above 1."""
     _ranges(got, seq, dtype)
-    rebuilt = S._to_matrix(exact_of(got), seq)
+    rebuilt = S.to_matrix(exact_of(got), seq)
     Q = [[to_fraction(x) for x in row] for row in rotation]
     worst = check_errors([_geodesic(rebuilt, Q)], [as_mp(rotation_tol)], f"{seq}: the rebuilt rotation of {got}",
                          "radians")
@@ -578,7 +580,7 @@ def _angles_back(back, a, seq, bfm, rho, dt):
     g = [as_mp(to_fraction(x)) for x in back]
     w = [as_mp(to_fraction(x)) for x in a]
     worst = check_errors([abs(g[1] - w[1])], [bfm[1] + rho], f"{seq}: the middle angle back")
-    s = _lock_measure(a, seq)
+    s = lock_measure_angles(a, seq)
     if s > S.ANGLE_BAND * u:
         k = 2 * (1 + 1 / s) * rho
         worst = max(worst, check_errors([abs(_wrap(g[n] - w[n])) for n in (0, 2)], [bfm[0] + k, bfm[2] + k],
@@ -732,9 +734,9 @@ def _fq_matches(target, c):
     Bm = spec_bounds("quat.to_matrix", target, dt, q=ex["q"])
     A2 = _call(target, "euler.from_matrix", R=M, seq=seq)
     _finite(A2)
-    gap = _fro(_msub(SQ._to_matrix(ex["q"]), S.quat_rotation(ex["q"])))
+    gap = _fro(_msub(SQ.to_matrix(ex["q"]), S.quat_rotation(ex["q"])))
     u = MP.mpf(unit_roundoff(dt))
-    R1, R2 = S._to_matrix(exact_of(A1), seq), S._to_matrix(exact_of(A2), seq)
+    R1, R2 = S.to_matrix(exact_of(A1), seq), S.to_matrix(exact_of(A2), seq)
     bound = 2 * S.GEO_C * u + _fro(Bm) + gap
     return check_errors([_geodesic(R1, R2)], [bound], f"{seq}: from_quat(q) vs from_matrix(quat.to_matrix(q))")
 

@@ -33,7 +33,7 @@ from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_
                        flat, flushes, in_domain, measure, nan_law, rejects_law, spec_bounds)
 from .accuracy import finite_or_out_of_domain as _finite
 from .law import OutOfDomain, Violation, dtype_of, law
-from .quaternions import SPECIAL, _unit, not_unit_quaternions, unit_quaternions
+from .quaternions import SPECIAL, not_unit_quaternions, rounded_unit, unit_quaternions
 from .strategies import cast, floats, vectors
 
 HALF_PI = MP.pi / 2
@@ -109,7 +109,7 @@ def _chord_angle(beta, n):
 def _tilted(q, r, eps, dtype):
     """unit(q + eps r) (float64 then rounded): a quaternion at about eps from q."""
     q = np.asarray(q, dtype=np.float64)
-    return _unit(q + eps * np.asarray(r, dtype=np.float64), dtype)
+    return rounded_unit(q + eps * np.asarray(r, dtype=np.float64), dtype)
 
 
 def _perp(q, dtype):
@@ -131,8 +131,9 @@ def quat_pairs(dtype):
     negated = uq.map(lambda q: (q, -q))
     near = st.builds(lambda q, r, e, s: (q, s * _tilted(q, r, e, dtype)), uq, dirs, k, sign)
     perp = st.builds(lambda q, s: (q, s * _perp(q, dtype)), uq, sign)
-    near_perp = st.builds(lambda q, e, s: (q, _unit(np.asarray(_perp(q, np.float64)) + s * e * np.asarray(q, float),
-                                                    dtype)), uq, k, sign)
+    near_perp = st.builds(
+        lambda q, e, s: (q, rounded_unit(np.asarray(_perp(q, np.float64)) + s * e * np.asarray(q, float), dtype)),
+        uq, k, sign)
     negative = st.tuples(uq, uq).map(lambda p: (p[0], p[1] if cr.dot(p[0], p[1]) < 0 else -p[1]))
     return st.one_of(independent, equal, negated, near, perp, near_perp, negative).filter(
         lambda p: np.all(np.isfinite(p[0])) and np.all(np.isfinite(p[1])))
@@ -158,7 +159,7 @@ def _at_angle(q, r, phi, dtype):
     if cr.norm(e) < 1e-6:  # r (nearly) along q: any direction orthogonal to q
         e = np.asarray(_perp(q, np.float64), dtype=np.float64)
     e = e / cr.norm(e)
-    return _unit(cr.cos(phi) * q + cr.sin(phi) * e, dtype)
+    return rounded_unit(cr.cos(phi) * q + cr.sin(phi) * e, dtype)
 
 
 def moderate_pairs(dtype):
@@ -188,7 +189,7 @@ def _slerp_fixed(dtype):
     for a, b in [(0, 2), (0, 1), (2, 6), (9, 10), (0, 9), (4, 3)]:
         for u in (0.0, 1.0, 0.5, 1.0 / 3.0):
             out.append({"q1": e[a], "q2": e[b], "u": cast(dtype, u)})
-    q = _unit([0.3, -0.5, 0.7, 0.4], dtype)
+    q = rounded_unit([0.3, -0.5, 0.7, 0.4], dtype)
     out.append({"q1": q, "q2": _tilted(q, [1, 2, -1, 0.5], 1e-8, dtype), "u": cast(dtype, 0.25)})
     return out
 
@@ -236,7 +237,7 @@ examples_law("quat.slerp")
 
 
 def _bad_unit_cases(dtype, which, others):
-    good = _unit([0.3, -0.5, 0.7, 0.4], dtype)
+    good = rounded_unit([0.3, -0.5, 0.7, 0.4], dtype)
     out = []
     for q in not_unit_quaternions(dtype):
         case = {k: good for k in others}
@@ -265,7 +266,7 @@ def _bad_u(dtype):
 
 
 rejects_law("quat.slerp", lambda dtype: st.sampled_from(_bad_u(dtype)).map(
-    lambda u: {"q1": _unit([0.3, -0.5, 0.7, 0.4], dtype), "q2": _unit([0.1, 0.2, -0.9, 0.3], dtype),
+    lambda u: {"q1": rounded_unit([0.3, -0.5, 0.7, 0.4], dtype), "q2": rounded_unit([0.1, 0.2, -0.9, 0.3], dtype),
                "u": cast(dtype, u)}), "u", S.U_RULE, name="rejects_u")
 
 
@@ -535,9 +536,9 @@ def _affine(target, c):
     uf = exact_of(u)
     rf = exact_of(r)
     mapped = [sum((A[i][k] * rf[k] for k in range(3)), Fraction(0)) + t[i] for i in range(3)]
-    ex_c = S._cubic(Pf, uf)
+    ex_c = S.cubic(Pf, uf)
     ex_mapped = [sum((A[i][k] * ex_c[k] for k in range(3)), Fraction(0)) + t[i] for i in range(3)]
-    gap = [abs(x - y) for x, y in zip(S._cubic(exact_of(Q), uf), ex_mapped)]
+    gap = [abs(x - y) for x, y in zip(S.cubic(exact_of(Q), uf), ex_mapped)]
     bound = [bs[i] + sum((abs(to_mp(A[i][k])) * b[k] for k in range(3)), MP.mpf(0)) + to_mp(gap[i]) for i in range(3)]
     err = [abs(as_mp(x) - to_mp(y)) for x, y in zip(exact_of(s), mapped)]
     return check_errors(err, bound, "curve of A p + t vs A P(u) + t")
@@ -630,7 +631,7 @@ def _bisect_equidistant(target, c):
     pf, qf = exact_of(c["p"]), exact_of(c["q"])
     _need("quat.bisect", dt, p=pf, q=qf)
     r, b = _bisected(target, dt, c["p"], c["q"])
-    M = S._bisect(pf, qf)
+    M = S.bisect(pf, qf)
     gap = abs(_angle(pf, M) - _angle(M, qf))
     e = _chord_angle(_norm(b), MP.mpf(1))
     return check_errors([abs(_angle(pf, r) - _angle(r, qf))], [2 * e + gap], "angle(p, m) vs angle(m, q)")
@@ -662,7 +663,7 @@ def _double_reflection(target, c):
     ns = _norm(s)
     if ns == 0:
         raise Violation(f"p + Double(p, q) = 0 with p . q = {float(_dot(pf, qf)):.3g}: Double is not p's reflection")
-    exact_m = S._bisect(pf, S._double(pf, qf))
+    exact_m = S.bisect(pf, S.double(pf, qf))
     gap = _up_to_sign(exact_m, qf)
     return check_errors([_up_to_sign([x / ns for x in s], qf)], [2 * _norm(b) / ns + gap],
                         "midpoint of p and Double(p, q) vs q")
@@ -684,7 +685,7 @@ def _triples(dtype):
         e = np.asarray(r, dtype=np.float64)
         e = e - cr.dot(e, q) * q
         e = e / cr.norm(e)
-        return tuple(_unit(cr.cos(s) * q + cr.sin(s) * e, dtype) for s in (-t, 0.0, t))
+        return tuple(rounded_unit(cr.cos(s) * q + cr.sin(s) * e, dtype) for s in (-t, 0.0, t))
 
     great = st.builds(circle, uq.map(lambda q: q.astype(np.float64)), dirs, st.floats(1e-3, 1.2))
     repeated = st.tuples(uq, uq).map(lambda ab: (ab[0], ab[0], ab[1]))
@@ -713,9 +714,9 @@ def _omega(q0, a, b, q1, u):
     central difference at 200 bits with step 2^-70 (error O(step^2), far below any bound)."""
     h = MP.mpf(2) ** -70
     u = as_mp(u)
-    pa = S._sph_bezier(q0, a, b, q1, u + h)
-    pb = S._sph_bezier(q0, a, b, q1, u - h)
-    p = S._sph_bezier(q0, a, b, q1, u)
+    pa = S.sph_bezier(q0, a, b, q1, u + h)
+    pb = S.sph_bezier(q0, a, b, q1, u - h)
+    p = S.sph_bezier(q0, a, b, q1, u)
     dp = [(x - y) / (2 * h) for x, y in zip(pa, pb)]
     from cgconform.spec.quaternions import conj, qmul
 
@@ -740,7 +741,7 @@ def _controls_c1(target, c):
     for x, y in ((X, b), (a, Y), (q, a), (b, q)):  # the construction must be away from its flips
         if abs(_dot(x, y)) < MP.mpf(2) ** -6:
             raise OutOfDomain("a leg of the test curves is near a quarter turn in 4D")
-    ea, eb = S._controls(ex["q_prev"], q, ex["q_next"])
+    ea, eb = S.controls(ex["q_prev"], q, ex["q_next"])
     if abs(_dot(q, ea)) < MP.mpf(2) ** -6 or abs(_dot(eb, q)) < MP.mpf(2) ** -6:
         raise OutOfDomain("the exact controls are near a quarter turn from q")
     wl = _omega(X, X, b, q, 1)
@@ -785,7 +786,7 @@ def _controls_constant_speed(target, c):
     ba = spec_bounds("quat.bezier_controls", target, dt, **tri_a)
     bb = spec_bounds("quat.bezier_controls", target, dt, **tri_b)
     a, b = exact_of(ra[0]), exact_of(rb[1])
-    ea, eb = S._controls(**tri_a)[0], S._controls(**tri_b)[1]
+    ea, eb = S.controls(**tri_a)[0], S.controls(**tri_b)[1]
     worst = 0.0
     for u in c["u"]:
         uf = exact_of(np.asarray(u))
@@ -797,8 +798,8 @@ def _controls_constant_speed(target, c):
         sb = L[1][1] * via2 + L[2][0] * L[4][1] * L[5][1]
         lip = MP.mpf("1.05") * (sa * _norm(ba[:4]) + sb * _norm(bb[4:]))
         want = S.slerp_exact(ex[1], ex[2], uf)
-        got = S._sph_bezier(ex[1], a, b, ex[2], uf)
-        gap = _up_to_sign(S._sph_bezier(ex[1], ea, eb, ex[2], uf), want)
+        got = S.sph_bezier(ex[1], a, b, ex[2], uf)
+        gap = _up_to_sign(S.sph_bezier(ex[1], ea, eb, ex[2], uf), want)
         worst = max(worst, check_errors([_up_to_sign(got, want)], [lip + gap],
                                         f"bezier(k1, a_1, b_2, k2, {float(u):.3g}) vs slerp(k1, k2, u)"))
     return worst
@@ -824,7 +825,7 @@ def _sph_cases(dtype):
         e = np.asarray(r, dtype=np.float64)
         e = e - cr.dot(e, q) * q
         e = e / cr.norm(e)
-        return tuple(_unit(cr.cos(x) * q + cr.sin(x) * e, dtype) for x in (0.0, s[0] * t, s[1] * t, t))
+        return tuple(rounded_unit(cr.cos(x) * q + cr.sin(x) * e, dtype) for x in (0.0, s[0] * t, s[1] * t, t))
 
     collinear = st.builds(circle, uq, dirs, st.floats(1e-3, 1.5), st.sampled_from([(1 / 3, 2 / 3), (0.5, 0.5),
                                                                                    (0.1, 0.9), (0.0, 1.0)]))
@@ -852,8 +853,8 @@ def _segment(keys, dtype):
     rounded to the dtype; None where the controls are undefined or not unit after rounding."""
     k = [exact_of(x) for x in keys]
     try:
-        a = S._controls(k[0], k[1], k[2])[0]
-        b = S._controls(k[1], k[2], k[3])[1]
+        a = S.controls(k[0], k[1], k[2])[0]
+        b = S.controls(k[1], k[2], k[3])[1]
     except (ZeroDivisionError, ValueError):
         return None
     a, b = (cast(dtype, [float(x) for x in v]) for v in (a, b))
@@ -864,7 +865,7 @@ def _segment(keys, dtype):
 
 def _sph_fixed(dtype):
     e = [cast(dtype, q) for q in SPECIAL]
-    g = _unit([0.3, -0.5, 0.7, 0.4], dtype)
+    g = rounded_unit([0.3, -0.5, 0.7, 0.4], dtype)
     return [{"q0": e[0], "a": e[9], "b": g, "q1": e[2], "u": cast(dtype, u)} for u in (0.0, 1.0, 0.5, 1 / 3)]
 
 
@@ -928,5 +929,5 @@ def _sph_slerp(target, c):
     _finite(r)
     bnd = spec_bounds("quat.bezier", target, dt, **ex)
     want = S.slerp_exact(q0f, q1f, uf)
-    gap = _up_to_sign(S._sph_bezier(**ex), want)
+    gap = _up_to_sign(S.sph_bezier(**ex), want)
     return _cmp_sign(r, want, [x + gap for x in bnd], "bezier on the slerp arc vs slerp")

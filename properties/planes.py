@@ -22,7 +22,7 @@ from .accuracy import (accuracy_law, call_in_domain, flushes, nan_law,
                        rejects_law, skip_if_flushed)
 from .law import OutOfDomain, Violation, dtype_of, law
 from .accuracy import abs_errors as _err, as_mp as _mp, check_errors as _check, exact_of as _fr, spec_bounds as _bound
-from .strategies import _exp_range, case, cast, floats, pairs, parameters, scalars, unit_vectors, vectors
+from .strategies import case, cast, exp_range, floats, pairs, parameters, scalars, unit_vectors, vectors
 
 V = vectors
 U = unit_vectors
@@ -113,7 +113,7 @@ def _diagonal_units(dtype):
 
 def _in_plane(dtype):
     """(n, D): D a nonzero vector exactly orthogonal to the unit vector n, at several scales."""
-    lo, hi = _exp_range(dtype)
+    lo, hi = exp_range(dtype)
     k = st.one_of(st.integers(-8, 8), st.integers(lo + 60, hi - 4))
     axis_zero = st.tuples(U(dtype), st.integers(0, 2), k)
     three_term = st.tuples(_diagonal_units(dtype), st.just(3), k)
@@ -295,7 +295,7 @@ def _on_plane_law(target, c):
 
 def _along_normal(dtype, names=("A", "n", "t")):
     a, n, t = names
-    lo, hi = _exp_range(dtype)
+    lo, hi = exp_range(dtype)
     mag = st.one_of(st.integers(-30, 30), st.integers(lo + 40, hi - 4))
     tt = st.builds(lambda m, e, s: float(cast(dtype, s * m * 2.0 ** e)), floats(dtype, 1.0, 2.0), mag,
                    st.sampled_from([1.0, -1.0]))
@@ -387,7 +387,7 @@ def _poly_vertices(n, orient, phase, r, cx, cy, k=1):
 
 
 def _scale_and_center(dtype):
-    lo, hi = _exp_range(dtype)
+    lo, hi = exp_range(dtype)
     e = st.one_of(st.integers(-8, 8), st.integers(lo + 40, hi - 4))
     return st.tuples(e, floats(dtype, -4.0, 4.0), floats(dtype, -4.0, 4.0))
 

@@ -25,7 +25,7 @@ from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import (accuracy_law, call_in_domain, component_bounds, flat, flushes, in_domain, nan_law,
                        rejects_law, skip_if_flushed)
 from .law import OutOfDomain, Violation, dtype_of, law
-from .strategies import _exp_range, case, cast, floats, magnitudes, scalars, vectors
+from .strategies import case, cast, exp_range, floats, magnitudes, scalars, vectors
 
 V = vectors
 
@@ -136,7 +136,7 @@ def _scalar(x, dtype):
 
 def _pos(dtype, lo_exp=-30, hi_exp=30, extreme=True):
     """Positive floats: full mantissas at exponents lo..hi and, optionally, near the range's ends."""
-    lo, hi = _exp_range(dtype)
+    lo, hi = exp_range(dtype)
     exps = st.integers(lo_exp, hi_exp)
     if extreme:
         exps = st.one_of(exps, st.integers(lo + 30, hi - 30))

@@ -31,7 +31,7 @@ from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_
                        flat, flushes, in_domain, measure, nan_law, rejects_law, spec_bounds)
 from .law import OutOfDomain, Violation, dtype_of, law
 from .strategies import cast, floats, nonzero_vectors, unit_vectors, vectors
-from .transforms import _mabs, _madd, _product_error, angles, positive_angles, rotations3
+from .transforms import angles, mabs, madd, positive_angles, product_error, rotations3
 
 ONE = Fraction(1)
 
@@ -46,7 +46,7 @@ _MONOMIALS = {(0, 0): [(2, 2), (3, 3)], (1, 1): [(1, 1), (3, 3)], (2, 2): [(1, 1
               (2, 0): [(1, 3), (0, 2)], (1, 2): [(2, 3), (0, 1)], (2, 1): [(2, 3), (0, 1)]}
 
 
-def _tm_perturbation(qh, b):
+def tm_perturbation(qh, b):
     """Bound on |R(qh) - R(q)| entrywise when |qh - q| <= b componentwise (R the exact formula)."""
     a = [abs(as_mp(x)) for x in qh]
     b = [as_mp(x) for x in b]
@@ -56,7 +56,7 @@ def _tm_perturbation(qh, b):
 
 def _mul_prop(x_bound, y):
     """Bound on |m(xh, y) - m(x, y)| when |xh - x| <= x_bound (m bilinear): the mul scale at (b, |y|)."""
-    return S._mul_scale([as_mp(v) for v in x_bound], [abs(as_mp(v)) for v in y])
+    return S.mul_scale([as_mp(v) for v in x_bound], [abs(as_mp(v)) for v in y])
 
 
 # --- strategies ---------------------------------------------------------------------------------
@@ -67,7 +67,7 @@ def quaternions(dtype):
     return nonzero_vectors(dtype, 4)
 
 
-def _unit(q, dtype):
+def rounded_unit(q, dtype):
     return cr.unit(np.asarray(q, dtype=np.float64), dtype)
 
 
@@ -91,7 +91,7 @@ def _generic_pairs(dtype):
 
 
 def _generic_unit(dtype):
-    return [_unit(x, dtype) for x in GENERIC_UNIT]
+    return [rounded_unit(x, dtype) for x in GENERIC_UNIT]
 
 
 def unit_quaternions(dtype):
@@ -102,13 +102,13 @@ def unit_quaternions(dtype):
     ax = unit_vectors(np.float64)
 
     def from_aa(a, t):
-        return _unit(np.concatenate([[cr.cos(t / 2)], cr.sin(t / 2) * np.asarray(a, dtype=np.float64)]), dtype)
+        return rounded_unit(np.concatenate([[cr.cos(t / 2)], cr.sin(t / 2) * np.asarray(a, dtype=np.float64)]), dtype)
 
     aa = st.builds(from_aa, ax, st.one_of(angles(np.float64).map(float), st.floats(-7.0, 7.0)))
-    near_pi = st.builds(lambda a, k, s: _unit(np.concatenate([[s * 2.0 ** -k], np.asarray(a, np.float64)]), dtype),
-                        ax, st.integers(1, 60), st.sampled_from([1.0, -1.0]))
+    near_pi = st.builds(lambda a, k, s: rounded_unit(np.concatenate([[s * 2.0 ** -k], np.asarray(a, np.float64)]),
+                                                     dtype), ax, st.integers(1, 60), st.sampled_from([1.0, -1.0]))
     generic = st.lists(st.floats(-1.0, 1.0), min_size=4, max_size=4).filter(
-        lambda v: cr.norm(v) > 1e-3).map(lambda v: _unit(v, dtype))
+        lambda v: cr.norm(v) > 1e-3).map(lambda v: rounded_unit(v, dtype))
     return st.one_of(special, aa, near_pi, generic).filter(lambda q: np.all(np.isfinite(q)))
 
 
@@ -213,7 +213,7 @@ def _associative(target, c):
     L, bL = _mul(target, dt, pq, r)
     R, bR = _mul(target, dt, p, qr)
     eL = [x + y for x, y in zip(bL, _mul_prop(bpq, exact_of(r)))]
-    eR = [x + y for x, y in zip(bR, S._mul_scale([abs(to_mp(v)) for v in exact_of(p)], bqr))]
+    eR = [x + y for x, y in zip(bR, S.mul_scale([abs(to_mp(v)) for v in exact_of(p)], bqr))]
     return _compare(exact_of(L), exact_of(R), [x + y for x, y in zip(eL, eR)], "(pq)r vs p(qr)")
 
 
@@ -300,8 +300,8 @@ def _inverse_law(target, c):
     xf = exact_of(x)
     one = [ONE, 0, 0, 0]
     aq = [abs(to_mp(v)) for v in qf]
-    w1 = _compare(S.qmul(qf, xf), one, S._mul_scale(aq, b), "q q^-1 vs 1")
-    w2 = _compare(S.qmul(xf, qf), one, S._mul_scale(b, aq), "q^-1 q vs 1")
+    w1 = _compare(S.qmul(qf, xf), one, S.mul_scale(aq, b), "q q^-1 vs 1")
+    w2 = _compare(S.qmul(xf, qf), one, S.mul_scale(b, aq), "q^-1 q vs 1")
     return max(w1, w2)
 
 
@@ -311,7 +311,7 @@ def _aa_cases(dtype):
     return st.fixed_dictionaries({"axis": unit_vectors(dtype), "angle": angles(dtype)})
 
 
-def _bad_axes(dtype):
+def bad_axis_cases(dtype):
     p = 24 if np.dtype(dtype) == np.float32 else 53
     axes = [[0.0, 0, 0], [-0.0, 0.0, -0.0], [2.0, 0, 0], [0, 1 + 2.0 ** -(p - 8), 0], [0.6, 0.8, 2.0 ** -8],
             [1.0, 1.0, 1.0], [1e-30, 0, 0]]
@@ -321,7 +321,7 @@ def _bad_axes(dtype):
 accuracy_law("quat.from_axis_angle", _aa_cases)
 nan_law("quat.from_axis_angle", _aa_cases)
 examples_law("quat.from_axis_angle")
-rejects_law("quat.from_axis_angle", lambda dtype: st.sampled_from(_bad_axes(dtype)), "axis",
+rejects_law("quat.from_axis_angle", lambda dtype: st.sampled_from(bad_axis_cases(dtype)), "axis",
             S.unit_rule("axis"))
 
 
@@ -344,7 +344,7 @@ def _matches_axis(target, c):
             raise Violation(f"from_axis_angle(e_{name}, {float(t)}) = {q.tolist()} is not unit")
         R = _call(target, "quat.to_matrix", q=q)
         B = _grid(spec_bounds("quat.to_matrix", target, dt, q=qf))
-        bound = _madd(B, _tm_perturbation(qf, bq))
+        bound = madd(B, tm_perturbation(qf, bq))
         worst = max(worst, _compare(exact_of(R), T.rotation3(name, t), bound, f"R(q(e_{name}, t)) vs R_{name}(t)"))
     return worst
 
@@ -400,7 +400,7 @@ def _preserves_length(target, c):
     qf, vf = exact_of(q), exact_of(v)
     _need("quat.rotate", dt, q=qf, v=vf)
     r, br = _rotated(target, dt, q, v)
-    exact = S._rotate(qf, vf)
+    exact = S.rotate(qf, vf)
     gap = abs(MP.sqrt(to_mp(EX.vdot(exact, exact))) - MP.sqrt(to_mp(EX.vdot(vf, vf))))
     rf = exact_of(r)
     got = MP.sqrt(to_mp(EX.vdot(rf, rf))) - MP.sqrt(to_mp(EX.vdot(vf, vf)))
@@ -464,7 +464,7 @@ def _tm_sign(target, c):
     _need("quat.to_matrix", dt, q=exact_of(q))
     A, bA = _matrix(target, dt, q)
     B, bB = _matrix(target, dt, -q)
-    return _compare(exact_of(A), exact_of(B), _madd(bA, bB), "to_matrix(q) vs to_matrix(-q)")
+    return _compare(exact_of(A), exact_of(B), madd(bA, bB), "to_matrix(q) vs to_matrix(-q)")
 
 
 @law("composition", ("quat.to_matrix", "quat.mul"), lambda dtype: st.fixed_dictionaries(
@@ -486,9 +486,9 @@ def _composition(target, c):
     Rm, Bm = _matrix(target, dt, m)
     Rp, Bp = _matrix(target, dt, p)
     Rq, Bq = _matrix(target, dt, q)
-    gap = _mabs([[a - b for a, b in zip(r1, r2)] for r1, r2 in
-                 zip(S._to_matrix(S.qmul(pf, qf)), T.matmul(S._to_matrix(pf), S._to_matrix(qf)))])
-    bound = _madd(_madd(Bm, _tm_perturbation(mf, bm)), _madd(_product_error(exact_of(Rp), Bp, exact_of(Rq), Bq), gap))
+    gap = mabs([[a - b for a, b in zip(r1, r2)] for r1, r2 in
+                zip(S.to_matrix(S.qmul(pf, qf)), T.matmul(S.to_matrix(pf), S.to_matrix(qf)))])
+    bound = madd(madd(Bm, tm_perturbation(mf, bm)), madd(product_error(exact_of(Rp), Bp, exact_of(Rq), Bq), gap))
     return _compare(exact_of(Rm), T.matmul(exact_of(Rp), exact_of(Rq)), bound, "R(pq) vs R(p) R(q)")
 
 
@@ -573,8 +573,8 @@ def _round_trip(target, c):
     b = spec_bounds("quat.from_matrix", target, dt, R=Rf)
     nq = S.qnorm(qf)
     qn = [to_mp(x) / nq for x in qf]
-    gap = _mabs([[to_mp(a) - b_ for a, b_ in zip(r1, r2)] for r1, r2 in zip(S._to_matrix(qf), S._to_matrix(qn))])
-    E = _madd(B, gap)
+    gap = mabs([[to_mp(a) - b_ for a, b_ in zip(r1, r2)] for r1, r2 in zip(S.to_matrix(qf), S.to_matrix(qn))])
+    E = madd(B, gap)
     eF = _norm2(flat(E))
     bound = _norm2(b) + eF * (1 + eF) / (2 * MP.sqrt(2)) + abs(nq - 1)
     bf = exact_of(back)

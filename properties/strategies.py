@@ -21,7 +21,7 @@ def width(dtype) -> int:
     return 32 if np.dtype(dtype) == np.float32 else 64
 
 
-def _exp_range(dtype):
+def exp_range(dtype):
     """(log2 of the smallest subnormal, log2 of the largest float rounded up), from frexp (exact)."""
     fi = np.finfo(dtype)
     return math.frexp(float(fi.smallest_subnormal))[1] - 1, math.frexp(float(fi.max))[1]
@@ -54,13 +54,13 @@ def floats(dtype, lo=None, hi=None, edge=True):
 
 def magnitudes(dtype):
     """A power of two anywhere in the dtype's range: to scale whole vectors tiny or huge."""
-    lo, hi = _exp_range(dtype)
+    lo, hi = exp_range(dtype)
     return st.one_of(st.just(0), st.integers(-8, 8), st.integers(lo + 30, hi - 2)).map(lambda e: 2.0 ** e)
 
 
 def extreme_magnitudes(dtype):
     """A power of two whose square under- or overflows: where naive sums of squares break."""
-    lo, hi = _exp_range(dtype)
+    lo, hi = exp_range(dtype)
     return st.one_of(st.integers(lo + 30, lo // 2 - 2), st.integers(hi // 2 + 1, hi - 2)).map(lambda e: 2.0 ** e)
 
 

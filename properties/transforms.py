@@ -6,7 +6,7 @@ associative but (for rotations) not commutative; every rotation produced is orth
 det +1 and turns by the right-hand rule; symmetries fix what they are named after; inverses
 (general and closed-form) agree and give the identity. Bounds are composed from the spec's
 bounds of what a law composes: if X^ = X + E with |E| <= B entrywise, then
-|X^ Y^ - X Y| <= B |Y^| + (|X^| + B) B_Y (``_product_error``); products of the target's float
+|X^ Y^ - X Y| <= B |Y^| + (|X^| + B) B_Y (``product_error``); products of the target's float
 outputs are formed exactly. No hand-set tolerances."""
 from __future__ import annotations
 
@@ -27,7 +27,7 @@ from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import (accuracy_law, as_mp, check_errors, exact_of, examples_law, flat,
                        flushes, nan_law, rejects_law, spec_bounds)
 from .law import OutOfDomain, Violation, dtype_of, law
-from .strategies import _exp_range, case, cast, floats, full_mantissas, parameters, scalars, vectors
+from .strategies import case, cast, exp_range, floats, full_mantissas, parameters, scalars, vectors
 
 V = vectors
 ROTATIONS3 = ("rotation.x", "rotation.y", "rotation.z")
@@ -63,11 +63,11 @@ def _bound_or_zero(fid, target, dtype, shape, **ex):
     return _bounds_grid(fid, target, dtype, shape, **ex)
 
 
-def _mabs(A):
+def mabs(A):
     return [[abs(as_mp(x)) for x in row] for row in A]
 
 
-def _madd(A, B):
+def madd(A, B):
     return [[as_mp(a) + as_mp(b) for a, b in zip(ra, rb)] for ra, rb in zip(A, B)]
 
 
@@ -76,9 +76,9 @@ def _mmul(A, B):
             for i in range(len(A))]
 
 
-def _product_error(Xh, BX, Yh, BY):
+def product_error(Xh, BX, Yh, BY):
     """Bound on |Xh Yh - X Y| when |Xh - X| <= BX and |Yh - Y| <= BY (entrywise)."""
-    return _madd(_mmul(BX, _mabs(Yh)), _mmul(_madd(_mabs(Xh), BX), BY))
+    return madd(_mmul(BX, mabs(Yh)), _mmul(madd(mabs(Xh), BX), BY))
 
 
 def _flat_mp(A):
@@ -172,7 +172,7 @@ def matrices(dtype, affine=False):
     """4x4 matrices: entries anywhere in the range (edge-biased floats), moderate ones with full
     mantissas, integer ones, diagonal scalings of moderate ones by huge and tiny powers of two,
     and (unless affine) ones with a projective last row."""
-    lo, hi = _exp_range(dtype)
+    lo, hi = exp_range(dtype)
     moderate = st.floats(-4.0, 4.0, width=32 if np.dtype(dtype) == np.float32 else 64)
     wide = st.lists(floats(dtype), min_size=16, max_size=16).map(lambda v: cast(dtype, v).reshape(4, 4))
     mod = st.lists(moderate, min_size=16, max_size=16).map(lambda v: cast(dtype, v).reshape(4, 4))
@@ -368,9 +368,9 @@ def _associative(target, c):
     L, bL = _composed(target, dt, AB, Cm)
     R, bR = _composed(target, dt, A, BC)
     zero = _exact_bound("", (4, 4))
-    eL = _madd(bL, _product_error(_m(AB), bAB, _m(Cm), zero))
-    eR = _madd(bR, _product_error(_m(A), zero, _m(BC), bBC))
-    return _compare(_m(L), _m(R), _madd(eL, eR), "(AB)C vs A(BC)")
+    eL = madd(bL, product_error(_m(AB), bAB, _m(Cm), zero))
+    eR = madd(bR, product_error(_m(A), zero, _m(BC), bBC))
+    return _compare(_m(L), _m(R), madd(eL, eR), "(AB)C vs A(BC)")
 
 
 @law("applies_in_order", ("transform.compose", "transform.apply"),
@@ -390,9 +390,9 @@ def _applies_in_order(target, c):
     b2 = [[b] for b in spec_bounds("transform.apply", target, dt, M=_m(B), P=exact_of(P))]
     b3 = [[b] for b in spec_bounds("transform.apply", target, dt, M=_m(A), P=exact_of(BP))]
     zero = _exact_bound("", (4, 1))
-    eL = _madd(b1, _product_error(_m(AB), bAB, col(exact_of(P)), zero))
-    eR = _madd(b3, _product_error(_m(A), _exact_bound("", (4, 4)), col(exact_of(BP)), b2))
-    return _compare(exact_of(left), exact_of(right), [x[0] for x in _madd(eL, eR)], "(M1 M2) P vs M1 (M2 P)")
+    eL = madd(b1, product_error(_m(AB), bAB, col(exact_of(P)), zero))
+    eR = madd(b3, product_error(_m(A), _exact_bound("", (4, 4)), col(exact_of(BP)), b2))
+    return _compare(exact_of(left), exact_of(right), [x[0] for x in madd(eL, eR)], "(M1 M2) P vs M1 (M2 P)")
 
 
 def _rotation_pairs(dtype):
@@ -410,13 +410,13 @@ def _do_not_commute(target, c):
     by = _bounds_grid("transform.rotate_y", target, dt, (4, 4), angle=to_fraction(b))
     XY, bXY = _composed(target, dt, Rx, Ry)
     YX, bYX = _composed(target, dt, Ry, Rx)
-    ex = S._pad(S.rotation3("x", to_fraction(a)))
-    ey = S._pad(S.rotation3("y", to_fraction(b)))
+    ex = S.pad4(S.rotation3("x", to_fraction(a)))
+    ey = S.pad4(S.rotation3("y", to_fraction(b)))
     want = [[p - q for p, q in zip(r1, r2)] for r1, r2 in zip(_mmul(ex, ey), _mmul(ey, ex))]
     got = [[to_mp(p) - to_mp(q) for p, q in zip(r1, r2)] for r1, r2 in zip(_m(XY), _m(YX))]
-    e1 = _madd(bXY, _product_error(_m(Rx), bx, _m(Ry), by))
-    e2 = _madd(bYX, _product_error(_m(Ry), by, _m(Rx), bx))
-    return _compare(got, want, _madd(e1, e2), "R_x R_y - R_y R_x vs the exact commutator")
+    e1 = madd(bXY, product_error(_m(Rx), bx, _m(Ry), by))
+    e2 = madd(bYX, product_error(_m(Ry), by, _m(Rx), bx))
+    return _compare(got, want, madd(e1, e2), "R_x R_y - R_y R_x vs the exact commutator")
 
 
 # --- the elementary transforms ---------------------------------------------------------------------
@@ -440,9 +440,9 @@ def _group_law(fid, arg, combine, make, doc):
     return check
 
 
-_group_law("transform.translation", "t", lambda x, y: x + y, S._translation,
+_group_law("transform.translation", "t", lambda x, y: x + y, S.translation_matrix,
            "T(a) T(b) = T(a + b) (translations compose by adding), within compose's bound")
-_group_law("transform.scale", "s", lambda x, y: x * y, S._scale,
+_group_law("transform.scale", "s", lambda x, y: x * y, S.scale_matrix,
            "S(a) S(b) = S(a b) componentwise, within compose's bound")
 
 
@@ -543,7 +543,7 @@ def _shear_angle(target, c):
     _finite(H)
     b = spec_bounds("transform.shear_cot", target, dt, theta=th)[1]
     h = to_mp(to_fraction(H[0, 1]))
-    exact = S._cot(th)
+    exact = S.cot(th)
     lo = min(abs(h), abs(exact)) if (h > 0) == (exact > 0) else MP.mpf(0)
     bound = b / (1 + lo ** 2)
     if H[1, 1] != 1 or H[1, 0] != 0:
@@ -573,11 +573,11 @@ def _orthonormal(fid):
         R = [row[:n] for row in _m(Rh)[:n]]
         cu = MP.mpf(get(fid).tolerance.c) * to_mp(EX.unit_roundoff(dt))
         ceta = MP.mpf(get(fid).tolerance.c) * to_mp(EX.eta(dt, flushes(target)))
-        aR = _mabs(R)
+        aR = mabs(R)
         B = [[(cu * x + ceta) / (1 - cu) for x in row] for row in aR]
         Bt, aRt = list(map(list, zip(*B))), list(map(list, zip(*aR)))
         G = _mmul(list(map(list, zip(*R))), R)
-        bound = _madd([[2 * x / (1 - cu) for x in row] for row in _mmul(aRt, B)], _mmul(Bt, B))
+        bound = madd([[2 * x / (1 - cu) for x in row] for row in _mmul(aRt, B)], _mmul(Bt, B))
         worst = _compare(G, [[1 if i == j else 0 for j in range(n)] for i in range(n)], bound, "R^T R - I")
         det = _det3(R) if n == 3 else R[0][0] * R[1][1] - R[0][1] * R[1][0]
         # det(R' + E) - det(R') for |E| <= B: at most sum_ij B_ij times a bound on the cofactor
@@ -603,7 +603,7 @@ def _right_hand(fid):
          "the passive (transposed) convention flips")
     def check(target, c):
         R = _call(target, fid, **c)
-        i, j = (0, 1) if fid == "rotation.2d" else S._plane_of(AXIS_OF[fid])
+        i, j = (0, 1) if fid == "rotation.2d" else S.plane_of(AXIS_OF[fid])
         if not (R[j, i] > 0 and R[i, j] < 0):
             raise Violation(f"angle {float(c['angle'])}: R e_{i} has component {R[j, i]} along e_{j} and R e_{j} "
                             f"has {R[i, j]} along e_{i}; the right-hand rule wants + and -")
@@ -635,8 +635,8 @@ def _angle_addition(fid):
         ba = _bounds_grid(fid, target, dt, (4, 4), angle=a)
         bb = _bounds_grid(fid, target, dt, (4, 4), angle=b)
         C, bC = _composed(target, dt, Ra, Rb)
-        want = S._pad(S.rotation3(AXIS_OF[fid], a + b))
-        return _compare(_m(C), want, _madd(bC, _product_error(_m(Ra), ba, _m(Rb), bb)), "R(a) R(b) vs R(a + b)")
+        want = S.pad4(S.rotation3(AXIS_OF[fid], a + b))
+        return _compare(_m(C), want, madd(bC, product_error(_m(Ra), ba, _m(Rb), bb)), "R(a) R(b) vs R(a + b)")
 
     return check
 
@@ -713,7 +713,7 @@ def _inverse_law(target, c):
     B = _bounds_grid("transform.invert", target, dt, (4, 4), M=Mf)
     X = _call(target, "transform.invert", **c)
     _finite(X)
-    return _compare(S.matmul(Mf, _m(X)), S.identity(), _mmul(_mabs(Mf), B), "M X - I")
+    return _compare(S.matmul(Mf, _m(X)), S.identity(), _mmul(mabs(Mf), B), "M X - I")
 
 
 def _matches_general(fid, cases):
@@ -733,7 +733,7 @@ def _matches_general(fid, cases):
         Xg = _call(target, "transform.invert", **c)
         _finite(Xc, Xg)
         gap = [[abs(as_mp(a) - as_mp(b)) for a, b in zip(r1, r2)] for r1, r2 in zip(f.oracle(M=Mf), S.inverse(Mf))]
-        return _compare(_m(Xc), _m(Xg), _madd(_madd(Bc, Bg), gap), f"{fid} vs transform.invert")
+        return _compare(_m(Xc), _m(Xg), madd(madd(Bc, Bg), gap), f"{fid} vs transform.invert")
 
     return check
 
@@ -839,8 +839,8 @@ def _instance_order(target, c):
     RS, bRS = _composed(target, dt, R4, Sm)
     TRS, bTRS = _composed(target, dt, T, RS)
     zero = _exact_bound("", (4, 4))
-    e = _madd(bTRS, _product_error(_m(T), zero, _m(RS), bRS))
-    return _compare(_m(M), _m(TRS), _madd(Bm, e), "instance vs T R S")
+    e = madd(bTRS, product_error(_m(T), zero, _m(RS), bRS))
+    return _compare(_m(M), _m(TRS), madd(Bm, e), "instance vs T R S")
 
 
 def _key_cases(dtype):
@@ -893,15 +893,15 @@ def _seed_lerp_case(dtype):
 def _not_a_rotation(target, c):
     dt = dtype_of(c)
     R0, R1, u = _m(c["R0"]), _m(c["R1"]), to_fraction(c["u"])
-    exact = S._matrix_lerp(R0, R1, u)
+    exact = S.matrix_lerp(R0, R1, u)
     Gx = S.matmul(S.transpose(exact), exact)
     dev = max(abs(Gx[i][j] - (1 if i == j else 0)) for i in range(3) for j in range(3))
     B = _bounds_grid("keyframe.matrix_lerp", target, dt, (3, 3), R0=R0, R1=R1, u=u)
     Rh = _call(target, "keyframe.matrix_lerp", **c)
     _finite(Rh)
     Rf = _m(Rh)
-    aR = _mabs(Rf)
-    slack = _madd(_madd(_mmul(S.transpose(aR), B), _mmul(S.transpose(B), aR)), _mmul(S.transpose(B), B))
+    aR = mabs(Rf)
+    slack = madd(madd(_mmul(S.transpose(aR), B), _mmul(S.transpose(B), aR)), _mmul(S.transpose(B), B))
     worst_slack = max(_flat_mp(slack))
     if as_mp(dev) <= 4 * worst_slack:
         raise OutOfDomain("the two rotations are too close for the lerp to be visibly non-orthonormal")

@@ -114,7 +114,7 @@ def _rv_to_matrix_cap(r):
     return _rodrigues_cap(a, t)
 
 
-def _to_matrix(axis, angle):
+def to_matrix(axis, angle):
     S, V, _ = _sv(angle)
     return rodrigues(_mp(axis), S, V)
 
@@ -134,7 +134,7 @@ def _unit_of(r):
     return n, [to_mp(x) / n for x in r]
 
 
-def _rv_to_matrix(r):
+def rv_to_matrix(r):
     t, a = _unit_of(r)
     if a is None:
         return [[MP.mpf(1 if i == j else 0) for j in range(3)] for i in range(3)]
@@ -166,12 +166,12 @@ def rv_of_quat(q):
     return [aa[0] * x for x in aa[1:]]
 
 
-def _aa_of_matrix(R):
-    return aa_of_quat(Q._from_matrix(R))
+def aa_of_matrix(R):
+    return aa_of_quat(Q.from_matrix(R))
 
 
-def _rv_of_matrix(R):
-    return rv_of_quat(Q._from_matrix(R))
+def rv_of_matrix(R):
+    return rv_of_quat(Q.from_matrix(R))
 
 
 def _qscale(q):
@@ -186,7 +186,7 @@ _ANY_AXIS = 2 / (_FM_C * MP.mpf(unit_roundoff("float64")))
 def _fm_parts(R):
     """(q, theta, a, |w|, |v|, b_w, |b_v|_2, b_v) at R: the oracle's quaternion and axis-angle, and
     impl's error in q's components in units of u (quat.from_matrix's from_matrix_errors)."""
-    q = Q._from_matrix(R)
+    q = Q.from_matrix(R)
     aa = aa_of_quat(q)
     b = Q.from_matrix_errors(R)
     bv = MP.sqrt(sum(x * x for x in b[1:]))
@@ -215,7 +215,7 @@ def _fm_theta_axis_eta(R):
     """Underflow: v = N / (2 sqrt m) with subnormal numerators loses up to a few eta, which the axis
     v / |v| divides by |v| (a rotation by 5e-324 has no axis to speak of): eta's factor 8 / |v| on
     the axis, 4 on theta."""
-    q = Q._from_matrix(R)
+    q = Q.from_matrix(R)
     v = MP.sqrt(sum(to_mp(x) ** 2 for x in q[1:]))
     return [MP.mpf(4)] + [8 / v if v != 0 else MP.mpf(1)] * 3
 
@@ -268,7 +268,7 @@ register(Formula(
     inputs=(Arg("axis", (3,), "unit_vector", f"unit: |(|axis| - 1)| <= {C.UNIT_TOL} u"),
             Arg("angle", (), "angle", "any finite angle, in radians")),
     output=Output("R", (3, 3), "rotation"),
-    oracle=_to_matrix,
+    oracle=to_matrix,
     tolerance=Tolerance(
         c=10.0,
         condition=r"kappa_{ij} = (|R_{ij}| + |K_{ij}| (|\sin t| + |t \cos t|) + |K^2_{ij}| (|1 - \cos t| + "
@@ -321,7 +321,7 @@ register(Formula(
               r"\mathbf{v}/|\mathbf{v}|,\ [w, \mathbf{v}] = \text{quat.from\_matrix}(\mathbf{R})",
     inputs=(Arg("R", (3, 3), "rotation", Q.ROTATION_RULE),),
     output=Output("theta_axis", (4,), "axis_angle"),
-    oracle=_aa_of_matrix,
+    oracle=aa_of_matrix,
     tolerance=Tolerance(
         c=_FM_C,
         condition=r"theta: absolute (kappa = 1 to a perturbation of R's entries); the axis: 1/sin(theta/2) "
@@ -336,7 +336,7 @@ register(Formula(
         eta_scale=_fm_theta_axis_eta,
     ),
     conventions=(AA_CONVENTION, C.COLUMN_VECTORS),
-    dtype_domain=Q._from_matrix_domain,
+    dtype_domain=Q.from_matrix_domain,
     bad_input=(("R", Q.ROTATION_RULE),),
     examples=(
         Example({"R": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}, [0, 1, 0, 0], "the identity: angle 0, the defined axis e_x"),
@@ -352,7 +352,7 @@ register(Formula(
 
 # --- the rotation vector --------------------------------------------------------------------------
 
-def _rv_to_quat(r):
+def rv_to_quat(r):
     t, a = _unit_of(r)
     if a is None:
         return [MP.mpf(1), MP.mpf(0), MP.mpf(0), MP.mpf(0)]
@@ -382,7 +382,7 @@ register(Formula(
               r"\theta = |\mathbf{r}|\ (\mathbf{R}(0) = \mathbf{I})",
     inputs=(Arg("r", (3,), "rotation_vector", "any finite vector: its length is the angle"),),
     output=Output("R", (3, 3), "rotation"),
-    oracle=_rv_to_matrix,
+    oracle=rv_to_matrix,
     tolerance=Tolerance(
         c=16.0,
         condition="as axis_angle.to_matrix at a = r/|r|, theta = |r|",
@@ -410,7 +410,7 @@ register(Formula(
               r"\ \theta = |\mathbf{r}|\ (\mathbf{q}(0) = [1, 0, 0, 0])",
     inputs=(Arg("r", (3,), "rotation_vector", "any finite vector: its length is the angle"),),
     output=Output("q", (4,), "quaternion"),
-    oracle=_rv_to_quat,
+    oracle=rv_to_quat,
     tolerance=Tolerance(
         c=8.0,
         condition="as quat.from_axis_angle at a = r/|r|, theta = |r|",
@@ -421,7 +421,7 @@ register(Formula(
             "Capped at the range where u |t| nears 1 "
             "(spec.formula.range_cap: a unit answer is off by at most 1 + |exact_i|)",
         scale=_rv_to_quat_scale,
-        cap=lambda **ex: range_cap(_rv_to_quat(**ex)),
+        cap=lambda **ex: range_cap(rv_to_quat(**ex)),
     ),
     conventions=(AA_CONVENTION, Q.QUAT_CONVENTION),
     examples=(Example({"r": [0, 0, 0]}, [1, 0, 0, 0], "r = 0: the identity quaternion"),),
@@ -499,7 +499,7 @@ register(Formula(
     statement=r"\mathbf{r} = \text{rotvec.from\_quat}(\text{quat.from\_matrix}(\mathbf{R}))",
     inputs=(Arg("R", (3, 3), "rotation", Q.ROTATION_RULE),),
     output=Output("r", (3,), "rotation_vector"),
-    oracle=_rv_of_matrix,
+    oracle=rv_of_matrix,
     tolerance=Tolerance(
         c=8.0,
         condition=r"kappa = 1 absolute: |dr| <= 2 (1 + theta / sin(theta/2)) |dq|_2 (<= 2 (1 + pi) |dq|)",
@@ -510,7 +510,7 @@ register(Formula(
         scale=_fm_rv_scale,
     ),
     conventions=(AA_CONVENTION, C.COLUMN_VECTORS),
-    dtype_domain=Q._from_matrix_domain,
+    dtype_domain=Q.from_matrix_domain,
     bad_input=(("R", Q.ROTATION_RULE),),
     examples=(Example({"R": [[1, 0, 0], [0, 1, 0], [0, 0, 1]]}, [0, 0, 0], "the identity"),),
     notes="A set at theta = pi ({r, -r}) and, within the bound of pi, either representative (r or "

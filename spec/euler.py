@@ -28,7 +28,7 @@ from .exact import MP, to_fraction, to_mp, unit_roundoff
 from .formula import (Arg, Erratum, Example, Formula, Output, Tolerance, range_cap, register, require_finite,
                       within_range)
 from .planes import unit_rule
-from .quaternions import QUAT_CONVENTION, ROTATION_RULE, _from_matrix_domain, _mul_scale, polar_factor, qmul
+from .quaternions import QUAT_CONVENTION, ROTATION_RULE, from_matrix_domain, mul_scale, polar_factor, qmul
 from .transforms import AXES, matmul, rotation3
 
 SEC_FIXED = "Fixed Angle Representation: P' = R_z(90) R_y(45) R_x(10) P"
@@ -85,15 +85,15 @@ def reversed_seq(seq):
 
 # --- angles -> rotation ------------------------------------------------------------------------
 
-def _factors(angles, seq):
+def rotation_factors(angles, seq):
     """The three (axis, angle) factors in the order they multiply, left to right."""
     i, j, k, intrinsic = axes_of(seq)
     f = list(zip("xyz"[i] + "xyz"[j] + "xyz"[k], angles))
     return f if intrinsic else f[::-1]
 
 
-def _to_matrix(angles, seq):
-    A, B, Cm = [rotation3(ax, a) for ax, a in _factors(angles, seq)]
+def to_matrix(angles, seq):
+    A, B, Cm = [rotation3(ax, a) for ax, a in rotation_factors(angles, seq)]
     return matmul(matmul(A, B), Cm)
 
 
@@ -114,7 +114,7 @@ def _to_matrix_scale(angles, seq):
     """sum_k |R_0| .. S_k .. |R_2| (first order: one factor's scale at a time). The product S_0 S_1 S_2
     multiplied the factors' argument shares together (|angle_0| |angle_2| u, second order): the
     tolerance lint found it admitting the transpose at angles of 6e4."""
-    fs = _factors(angles, seq)
+    fs = rotation_factors(angles, seq)
     S = [_elementary_scale(ax, a) for ax, a in fs]
     R = [[[abs(x) for x in row] for row in rotation3(ax, a)] for ax, a in fs]
     def factor(k, j):  # term k takes factor j's scale where j = k, its magnitudes elsewhere
@@ -137,7 +137,7 @@ def _to_matrix_cap(angles, seq, u, eta):
     share (2u |t| |R'|) outgrows its range; the range of each factor, not of the whole matrix, keeps
     an entry that the lost angle barely moves known (R_22 of 'XZX' with a = c = 3 moves with b by at
     most 2 sin^2 3 = 0.04: the tolerance lint found a zero passing the whole range there)."""
-    fs = _factors(angles, seq)
+    fs = rotation_factors(angles, seq)
     S = [_elementary_scale(ax, a) for ax, a in fs]
     R = [[[abs(x) for x in row] for row in rotation3(ax, a)] for ax, a in fs]
     D = [[[min(TO_MATRIX_C * u * s, 1 + r) if s != 0 else MP.mpf(0) for s, r in zip(srow, rrow)]
@@ -149,7 +149,7 @@ def _to_matrix_cap(angles, seq, u, eta):
         total = [[x + y for x, y in zip(r1, r2)] for r1, r2 in zip(total, t)]
     up = [[[r + d for r, d in zip(rr, dr)] for rr, dr in zip(Rk, Dk)] for Rk, Dk in zip(R, D)]
     rounding = matmul(matmul(up[0], up[1]), up[2])
-    exact = _to_matrix(angles, seq)
+    exact = to_matrix(angles, seq)
     return [[within_range([t + MP.mpf("6.01") * u * r, MP.mpf(0)], x) for t, r, x in zip(trow, rrow, xrow)]
             for trow, rrow, xrow in zip(total, rounding, exact)]
 
@@ -171,20 +171,20 @@ def _axis_quat_scale(axis, angle):
 
 
 def _to_quat(angles, seq):
-    a, b, c = [_axis_quat(ax, t) for ax, t in _factors(angles, seq)]
+    a, b, c = [_axis_quat(ax, t) for ax, t in rotation_factors(angles, seq)]
     return qmul(qmul(a, b), c)
 
 
 def _to_quat_scale(angles, seq):
     """sum_k |q_0| x .. scale_k .. x |q_2| (Hamilton products of the magnitudes; first order, as for
     euler.to_matrix: the product of the three scales multiplied the argument shares together)."""
-    fs = _factors(angles, seq)
+    fs = rotation_factors(angles, seq)
     S = [_axis_quat_scale(ax, t) for ax, t in fs]
     A = [[abs(x) for x in _axis_quat(ax, t)] for ax, t in fs]
     def factor(k, j):
         return S[j] if j == k else A[j]
 
-    terms = [_mul_scale(_mul_scale(factor(k, 0), factor(k, 1)), factor(k, 2)) for k in range(3)]
+    terms = [mul_scale(mul_scale(factor(k, 0), factor(k, 1)), factor(k, 2)) for k in range(3)]
     return [sum(t[i] for t in terms) for i in range(4)]
 
 
@@ -306,9 +306,9 @@ def lock_sign(seq, b):
     found on the exact oracle at the exact lock angle (b = +-pi/2 Tait-Bryan, 0 or pi proper), where
     the difference vanishes to the working precision (checked: tests/test_euler.py)."""
     a, c, t = MP.mpf(1) / 3, MP.mpf(-2) / 7, MP.mpf(1) / 2
-    base = _to_matrix([a, b, c], seq)
+    base = to_matrix([a, b, c], seq)
     for sigma in (1, -1):
-        moved = _to_matrix([a + t, b, c - sigma * t], seq)
+        moved = to_matrix([a + t, b, c - sigma * t], seq)
         if max(abs(x - y) for r1, r2 in zip(base, moved) for x, y in zip(r1, r2)) < MP.mpf(2) ** -150:
             return sigma
     raise AssertionError(f"{seq}: {b} is no lock angle")
@@ -418,7 +418,7 @@ register(Formula(
               r"\text{'xyz'}(a, b, c) = \mathbf{R}_z(c)\mathbf{R}_y(b)\mathbf{R}_x(a)",
     inputs=(ANGLES_ARG, SEQ_ARG),
     output=Output("R", (3, 3), "rotation"),
-    oracle=_to_matrix,
+    oracle=to_matrix,
     tolerance=Tolerance(
         c=TO_MATRIX_C,
         condition=r"kappa_{ij} = (\sum_k |R_0| .. S_k .. |R_2|)_{ij} / |R_{ij}|, S_k = |R_k| + |angle_k| |R_k'| "
@@ -629,7 +629,7 @@ register(Formula(
         scale=_from_matrix_scale,
     ),
     conventions=(EULER_CONVENTION, RANGES, C.COLUMN_VECTORS, C.RADIANS),
-    dtype_domain=lambda dtype: (lambda R, seq: _from_matrix_domain(dtype)(R)),
+    dtype_domain=lambda dtype: (lambda R, seq: from_matrix_domain(dtype)(R)),
     bad_input=(("R", ROTATION_RULE), ("seq", SEQ_RULE)),
     notes="Not in the seed (Euler Angle Concatenation: 'extract euler angles from resulting matrix'). "
           "R is checked like quat.from_matrix checks it: orthonormal within ORTHO_TOL u, det +1; "

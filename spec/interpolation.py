@@ -238,7 +238,7 @@ def bernstein(u):
     return [v ** 3, 3 * u * v * v, 3 * u * u * v, u ** 3]
 
 
-def _cubic(points, u):
+def cubic(points, u):
     b = bernstein(u)
     P = _pts(points)
     return [sum((b[j] * P[j][i] for j in range(4)), Z) for i in range(3)]
@@ -304,7 +304,7 @@ register(Formula(
               r"\sum_j \binom{3}{j} u^j (1-u)^{3-j} p_j",
     inputs=(POINTS, U_ARG),
     output=Output("P(u)", (3,), "point"),
-    oracle=_cubic,
+    oracle=cubic,
     tolerance=Tolerance(
         c=10.0,
         condition=r"kappa_i = \sum_j B_j(u) |p_{j,i}| / |P_i(u)| (B_j the Bernstein weights, all >= 0): the "
@@ -351,7 +351,7 @@ register(Formula(
     statement=r"p_{j}^{(r)} = (1-u) p_j^{(r-1)} + u p_{j+1}^{(r-1)},\ p_j^{(0)} = p_j,\ P(u) = p_0^{(3)}",
     inputs=(POINTS, U_ARG),
     output=Output("P(u)", (3,), "point"),
-    oracle=_cubic,
+    oracle=cubic,
     tolerance=Tolerance(
         c=10.0,
         condition=r"kappa_i = \sum_j B_j(u) |p_{j,i}| / |P_i(u)| (B_j the Bernstein weights, all >= 0)",
@@ -416,14 +416,14 @@ register(Formula(
 
 # --- Bisect, Double ------------------------------------------------------------------------------------
 
-def _bisect(p, q):
+def bisect(p, q):
     s = [_mp(a) + _mp(b) for a, b in zip(p, q)]
     n = _norm(s)
     return [x / n for x in s]
 
 
 def _bisect_scale(p, q):
-    return [abs(x) for x in _bisect(p, q)]
+    return [abs(x) for x in bisect(p, q)]
 
 
 def _bisect_domain(dtype):
@@ -441,7 +441,7 @@ register(Formula(
     inputs=(Arg("p", (4,), "unit_quaternion", f"unit: |(|p| - 1)| <= {C.UNIT_TOL} u"),
             Arg("q", (4,), "unit_quaternion", "unit, and q != -p")),
     output=Output("Bisect", (4,), "quaternion"),
-    oracle=_bisect,
+    oracle=bisect,
     tolerance=Tolerance(
         c=7.0,
         condition="kappa = 1 componentwise: the inputs are exact, so p + q is one rounding per component "
@@ -461,7 +461,7 @@ register(Formula(
 ))
 
 
-def _double(p, q):
+def double(p, q):
     d = sum((_mp(a) * _mp(b) for a, b in zip(p, q)), MP.mpf(0))
     return [2 * d * _mp(b) - _mp(a) for a, b in zip(p, q)]
 
@@ -480,7 +480,7 @@ register(Formula(
     inputs=(Arg("p", (4,), "unit_quaternion", f"unit: |(|p| - 1)| <= {C.UNIT_TOL} u"),
             Arg("q", (4,), "unit_quaternion", f"unit: |(|q| - 1)| <= {C.UNIT_TOL} u")),
     output=Output("Double", (4,), "quaternion"),
-    oracle=_double,
+    oracle=double,
     tolerance=Tolerance(
         c=8.0,
         condition=r"kappa_i = (2 |q_i| \sum_j |p_j q_j| + |p_i|) / |Double_i|",
@@ -505,13 +505,13 @@ THIRD = Fraction(1, 3)
 
 def _controls_full(q_prev, q, q_next):
     """The seed's formula at full length: a = Bisect(Double(q_prev, q), q_next), b = Double(a, q)."""
-    d = _double(q_prev, q)
-    a = _bisect(d, q_next)
-    b = _double(a, q)
+    d = double(q_prev, q)
+    a = bisect(d, q_next)
+    b = double(a, q)
     return [a, b]
 
 
-def _controls(q_prev, q, q_next):
+def controls(q_prev, q, q_next):
     """The usable controls: the full-length a, b drawn back to a third of their arcs from q
     (Shoemake 1985; Parent): a_n = slerp(q_n, abar_n, 1/3), b_n = slerp(q_n, bbar_n, 1/3)."""
     a, b = _controls_full(q_prev, q, q_next)
@@ -523,9 +523,9 @@ def _full_scale(q_prev, q, q_next):
     Bisect (|d(s/|s|)| <= |ds|_2 / |s|) plus Bisect's own 7u |a_i|; then Double(a, q)'s own 8u scale plus
     the propagated 2 |da|_2 |q_i| + |da_i|."""
     sd = [8 * x for x in _double_scale(q_prev, q)]
-    d = _double(q_prev, q)
+    d = double(q_prev, q)
     s = _norm([x + _mp(y) for x, y in zip(d, q_next)])
-    a = _bisect(d, q_next)
+    a = bisect(d, q_next)
     ed = _norm(sd)
     sa = [7 * abs(x) + ed / s for x in a]
     ea = _norm(sa)
@@ -559,7 +559,7 @@ def _controls_domain(dtype):
         than 4 times abar's error bound, so that the shorter arc of the 1/3 slerp is decided."""
         if not all(is_unit(x, u) for x in (q_prev, q, q_next)):
             return False
-        d = _double(q_prev, q)
+        d = double(q_prev, q)
         s = [x + _mp(y) for x, y in zip(d, q_next)]
         err = 8 * _norm(_double_scale(q_prev, q)) + _norm([abs(x) for x in s])
         if not _norm(s) > 2 * err * MP.mpf(u):
@@ -585,7 +585,7 @@ register(Formula(
             Arg("q", (4,), "unit_quaternion", "q_n, unit"),
             Arg("q_next", (4,), "unit_quaternion", "q_{n+1}, unit, not -Double(q_prev, q)")),
     output=Output("[a_n, b_n]", (2, 4), "quaternion"),
-    oracle=_controls,
+    oracle=controls,
     tolerance=Tolerance(
         c=1.05,
         condition=r"kappa ~ 1 / |Double(q_{n-1}, q_n) + q_{n+1}| (Bisect of a computed Double), then slerp "
@@ -659,7 +659,7 @@ def sph_chain(q0, a, b, q1, u):
     return [(q0, a, p1), (a, b, p2), (b, q1, p3), (p1, p2, p12), (p2, p3, p23), (p12, p23, p)]
 
 
-def _sph_bezier(q0, a, b, q1, u):
+def sph_bezier(q0, a, b, q1, u):
     return sph_chain(q0, a, b, q1, u)[-1][2]
 
 
@@ -708,7 +708,7 @@ register(Formula(
             Arg("b", (4,), "unit_quaternion", "b_{n+1}, unit"), Arg("q1", (4,), "unit_quaternion", "q_{n+1}, unit"),
             Arg("u", (), "parameter", "u in [0, 1]")),
     output=Output("p", (4,), "quaternion"),
-    oracle=_sph_bezier,
+    oracle=sph_bezier,
     tolerance=Tolerance(
         c=1.05,
         condition="absolute, per component: slerp (theta <= pi/2, u in [0, 1]) moves its output by at most "

@@ -52,7 +52,7 @@ def qmul(p, q):
     return [s1 * s2 - vdot(v1, v2)] + [s1 * b + s2 * a + cc for a, b, cc in zip(v1, v2, c)]
 
 
-def _mul_scale(p, q):
+def mul_scale(p, q):
     """Per component, the sum of |the four products| it adds up."""
     a, b = [abs(x) for x in p], [abs(x) for x in q]
     return [a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3],
@@ -107,7 +107,7 @@ register(Formula(
         why="each component is a signed sum of four products: |error| <= gamma_4 sum |p_a q_b| (~4u, less "
             "with FMA or another summation order, which the bound admits); four products may underflow, "
             "eta / 2 each. No scaling is needed: a product overflows only where the scale does",
-        scale=_mul_scale,
+        scale=mul_scale,
     ),
     conventions=(QUAT_CONVENTION,),
     examples=tuple(Example({"p": E[a], "q": E[b]}, want, f"seed: {a} {b} = {name}"
@@ -200,7 +200,7 @@ register(Formula(
 
 # --- unit quaternions as rotations -----------------------------------------------------------------
 
-def _from_axis_angle(axis, angle):
+def from_axis_angle(axis, angle):
     h = to_mp(angle) / 2
     c, s = MP.cos(h), MP.sin(h)
     return [c] + [s * to_mp(a) for a in axis]
@@ -230,7 +230,7 @@ register(Formula(
     inputs=(Arg("axis", (3,), "unit_vector", f"unit: |(|axis| - 1)| <= {C.UNIT_TOL} u"),
             Arg("angle", (), "angle", "any finite angle, in radians")),
     output=Output("q", (4,), "quaternion"),
-    oracle=_from_axis_angle,
+    oracle=from_axis_angle,
     tolerance=Tolerance(
         c=3.0,
         condition=r"kappa_w = 1 + |theta/2 tan(theta/2)|, kappa_i = 1 + |theta/2 cot(theta/2)|: the "
@@ -241,7 +241,7 @@ register(Formula(
             "Capped at the range where u |t| nears 1 "
             "(spec.formula.range_cap: a unit answer is off by at most 1 + |exact_i|)",
         scale=_from_axis_angle_scale,
-        cap=lambda **ex: range_cap(_from_axis_angle(**ex)),
+        cap=lambda **ex: range_cap(from_axis_angle(**ex)),
     ),
     conventions=(QUAT_CONVENTION, C.RADIANS, C.ACTIVE_RIGHT_HAND, C.UNIT_NORMAL),
     dtype_domain=unit_domain4("axis"),
@@ -264,7 +264,7 @@ def _vec_rotate(q, v):
     return [a + w * b + c for a, b, c in zip(v, t, ut)]
 
 
-def _rotate(q, v):
+def rotate(q, v):
     return _vec_rotate(q, v)
 
 
@@ -302,7 +302,7 @@ register(Formula(
               r"\quad \mathbf{q} = [w, \mathbf{u}],\ |\mathbf{q}| = 1",
     inputs=(Arg("q", (4,), "unit_quaternion", f"unit: |(|q| - 1)| <= {C.UNIT_TOL} u"), Arg("v", (3,), "vector")),
     output=Output("v'", (3,), "vector"),
-    oracle=_rotate,
+    oracle=rotate,
     tolerance=Tolerance(
         c=7.0,
         condition=r"kappa_i = (|v_i| + |w| T_i + (|u| \times_+ T)_i) / |v'_i|, T = 2 |u| \times_+ |v| (cross "
@@ -338,7 +338,7 @@ register(Formula(
 ))
 
 
-def _to_matrix(q):
+def to_matrix(q):
     w, x, y, z = q
     return [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
             [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
@@ -347,7 +347,7 @@ def _to_matrix(q):
 
 def _to_matrix_scale(q):
     w, x, y, z = [abs(c) for c in q]
-    R = _to_matrix(q)
+    R = to_matrix(q)
     d = [2 * (y * y + z * z), 2 * (x * x + z * z), 2 * (x * x + y * y)]
     off = {(0, 1): x * y + w * z, (1, 0): x * y + w * z, (0, 2): x * z + w * y, (2, 0): x * z + w * y,
            (1, 2): y * z + w * x, (2, 1): y * z + w * x}
@@ -363,7 +363,7 @@ register(Formula(
               r"2xy + 2wz & 1 - 2x^2 - 2z^2 & 2yz - 2wx \\ 2xz - 2wy & 2yz + 2wx & 1 - 2x^2 - 2y^2 \end{bmatrix}",
     inputs=(Arg("q", (4,), "unit_quaternion", f"unit: |(|q| - 1)| <= {C.UNIT_TOL} u"),),
     output=Output("R", (3, 3), "rotation"),
-    oracle=_to_matrix,
+    oracle=to_matrix,
     tolerance=Tolerance(
         c=3.0,
         condition=r"kappa_{ii} = (|R_{ii}| + |1 - R_{ii}|) / |R_{ii}|; "
@@ -458,7 +458,7 @@ def _from_matrix_of(key, prec):  # prec: the working precision is part of the an
     return tuple(shepperd(polar_factor([list(row) for row in key])))
 
 
-def _from_matrix(R):
+def from_matrix(R):
     """The quaternion of R's orthogonal polar factor (cached: the laws ask for it several times)."""
     return list(_from_matrix_of(tuple(tuple(to_fraction(x) for x in row) for row in R), MP.prec))
 
@@ -486,7 +486,7 @@ def _from_matrix_errors_of(key):
     sums = {k: sum(f[i][j] for i, j in ij) for k, ij in _PAIRS.items()}
     d = [1 + R[0][0] + R[1][1] + R[2][2], 1 + R[0][0] - R[1][1] - R[2][2],
          1 - R[0][0] + R[1][1] - R[2][2], 1 - R[0][0] - R[1][1] + R[2][2]]
-    q = [abs(x) for x in _from_matrix(R)]
+    q = [abs(x) for x in from_matrix(R)]
     out = [MP.mpf(0)] * 4
     for k in range(4):
         if d[k] < Fraction(7, 8):  # impl's branch has the largest m >= 1; near a tie, either one
@@ -515,10 +515,10 @@ def _from_matrix_scale(R):
     """The smaller of the two analyses (both bound impl's error): the normwise 6.6u (1 + 3|q_i|) and the
     componentwise from_matrix_errors (c = 7 taken out of it)."""
     fine = from_matrix_errors(R)
-    return [min(1 + 3 * abs(x), b / FROM_MATRIX_C) for x, b in zip(_from_matrix(R), fine)]
+    return [min(1 + 3 * abs(x), b / FROM_MATRIX_C) for x, b in zip(from_matrix(R), fine)]
 
 
-def _from_matrix_domain(dtype):
+def from_matrix_domain(dtype):
     u = unit_roundoff(dtype)
 
     def dom(R):
@@ -542,7 +542,7 @@ register(Formula(
               r"R_{10} - R_{01}] \text{ (branch } w\text{), etc.}",
     inputs=(Arg("R", (3, 3), "rotation", ROTATION_RULE),),
     output=Output("q", (4,), "quaternion_set"),
-    oracle=_from_matrix,
+    oracle=from_matrix,
     tolerance=Tolerance(
         c=FROM_MATRIX_C,
         condition="kappa = 1: a rotation by angle alpha moves q by 2 sin(alpha / 4) <= alpha / 2 (an "
@@ -567,7 +567,7 @@ register(Formula(
         scale=_from_matrix_scale,
     ),
     conventions=(QUAT_CONVENTION, C.COLUMN_VECTORS),
-    dtype_domain=_from_matrix_domain,
+    dtype_domain=from_matrix_domain,
     bad_input=(("R", ROTATION_RULE),),
     differentiable=True,
     examples=(

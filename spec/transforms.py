@@ -197,7 +197,7 @@ register(Formula(
 
 # --- the elementary transforms -------------------------------------------------------------------
 
-def _translation(t):
+def translation_matrix(t):
     return embed(identity(3), t)
 
 
@@ -209,7 +209,7 @@ register(Formula(
     statement=r"\mathbf{T} = \begin{bmatrix} 1&0&0&X_T \\ 0&1&0&Y_T \\ 0&0&1&Z_T \\ 0&0&0&1 \end{bmatrix}",
     inputs=(Arg("t", (3,), "vector"),),
     output=Output("T", (4, 4), "matrix"),
-    oracle=_translation,
+    oracle=translation_matrix,
     errata=(Erratum(
         key="seed-translation-w-one",
         seed_says="Translation ... what is in fact: X' = X + X_T, Y' = Y + Y_T, Z' = Z + Z_T, W' = 1 "
@@ -235,7 +235,7 @@ register(Formula(
 ))
 
 
-def _scale(s):
+def scale_matrix(s):
     return [[s[i] if i == j else Z for j in range(3)] + [Z] for i in range(3)] + [[Z, Z, Z, ONE]]
 
 
@@ -247,7 +247,7 @@ register(Formula(
     statement=r"\mathbf{S} = \operatorname{diag}(S_x, S_y, S_z, 1)",
     inputs=(Arg("s", (3,), "vector"),),
     output=Output("S", (4, 4), "matrix"),
-    oracle=_scale,
+    oracle=scale_matrix,
     notes="Exact. Negative factors are reflections (transform.symmetry); det S = S_x S_y S_z. "
           "S(a) S(b) = S(a b) componentwise; S(s)^-1 = S(1/s) for s_i != 0.",
 ))
@@ -265,7 +265,7 @@ SYMMETRY_RULE = "must be one of " + ", ".join(repr(k) for k in SYMMETRY_SIGNS)
 
 
 def _symmetry(about):
-    return _scale([Fraction(s) for s in SYMMETRY_SIGNS[about]])
+    return scale_matrix([Fraction(s) for s in SYMMETRY_SIGNS[about]])
 
 
 register(Formula(
@@ -345,21 +345,21 @@ register(Formula(
 SHEAR_COT_RULE = "must not be 0 (a multiple of pi): cot(theta) is infinite there"
 
 
-def _cot(theta):
+def cot(theta):
     t = to_mp(theta)
     return MP.cos(t) / MP.sin(t)
 
 
 def _shear_cot(theta):
     M = [[to_mp(x) for x in row] for row in identity(4)]
-    M[0][1] = _cot(theta)
+    M[0][1] = cot(theta)
     return M
 
 
 def _shear_cot_scale(theta):
     t = to_mp(theta)
     s = [[MP.mpf(0)] * 4 for _ in range(4)]
-    s[0][1] = abs(_cot(theta)) + abs(t) / MP.sin(t) ** 2  # |cot| + |theta cot'(theta)|
+    s[0][1] = abs(cot(theta)) + abs(t) / MP.sin(t) ** 2  # |cot| + |theta cot'(theta)|
     return s
 
 
@@ -392,7 +392,7 @@ register(Formula(
 AXES = {"x": 0, "y": 1, "z": 2}
 
 
-def _plane_of(axis):
+def plane_of(axis):
     """(i, j): the rotation about ``axis`` turns e_i towards e_j (right-hand rule: x: y -> z,
     y: z -> x, z: x -> y)."""
     k = AXES[axis]
@@ -403,7 +403,7 @@ def rotation3(axis, angle):
     """R_axis(angle), exact (mpf), 3x3: [[c, -s], [s, c]] in the plane (i, j)."""
     a = to_mp(angle)
     c, s = MP.cos(a), MP.sin(a)
-    i, j = _plane_of(axis)
+    i, j = plane_of(axis)
     R = [[MP.mpf(1) if r == q else MP.mpf(0) for q in range(3)] for r in range(3)]
     R[i][i], R[i][j], R[j][i], R[j][j] = c, -s, s, c
     return R
@@ -414,14 +414,14 @@ def _rotation_scale3(axis, angle):
     backward-stable cos and sin (exact for an argument within u of the angle)."""
     a = to_mp(angle)
     c, s = abs(MP.cos(a)), abs(MP.sin(a))
-    i, j = _plane_of(axis)
+    i, j = plane_of(axis)
     S = [[MP.mpf(0)] * 3 for _ in range(3)]
     S[i][i] = S[j][j] = c + abs(a) * s
     S[i][j] = S[j][i] = s + abs(a) * c
     return S
 
 
-def _pad(R3):
+def pad4(R3):
     z = MP.mpf(0)
     return [list(R3[0]) + [z], list(R3[1]) + [z], list(R3[2]) + [z], [z, z, z, MP.mpf(1)]]
 
@@ -445,12 +445,12 @@ def _rotation_formula(fid, axis, size):
         "z": r"\begin{bmatrix} \cos\alpha&-\sin\alpha&0 \\ \sin\alpha&\cos\alpha&0 \\ 0&0&1 \end{bmatrix}",
     }[axis]
     if size == 4:
-        oracle = lambda angle: _pad(rotation3(axis, angle))  # noqa: E731
+        oracle = lambda angle: pad4(rotation3(axis, angle))  # noqa: E731
         scale = lambda angle: _scale_pad(_rotation_scale3(axis, angle))  # noqa: E731
     else:
         oracle = lambda angle: rotation3(axis, angle)  # noqa: E731
         scale = lambda angle: _rotation_scale3(axis, angle)  # noqa: E731
-    i, j = _plane_of(axis)
+    i, j = plane_of(axis)
     errata = ()
     if axis == "y" and size == 4:
         errata = (Erratum(
@@ -772,7 +772,7 @@ def _rigid_domain(dtype, translation_free=False):
 
 
 def _translation_inverse(M):
-    return _translation([-M[i][3] for i in range(3)])
+    return translation_matrix([-M[i][3] for i in range(3)])
 
 
 register(Formula(
@@ -791,7 +791,7 @@ register(Formula(
 
 
 def _scale_inverse(M):
-    return _scale([1 / M[i][i] for i in range(3)])
+    return scale_matrix([1 / M[i][i] for i in range(3)])
 
 
 register(Formula(
@@ -910,7 +910,7 @@ KEY_RULE = "must lie in [0, 1] (between the two keyframes)"
 
 
 def _key_translation(t0, t1, u):
-    return _translation([_lerp(a, b, u) for a, b in zip(t0, t1)])
+    return translation_matrix([_lerp(a, b, u) for a, b in zip(t0, t1)])
 
 
 def _key_translation_scale(t0, t1, u):
@@ -944,7 +944,7 @@ register(Formula(
 ))
 
 
-def _matrix_lerp(R0, R1, u):
+def matrix_lerp(R0, R1, u):
     return [[_lerp(a, b, u) for a, b in zip(r0, r1)] for r0, r1 in zip(R0, R1)]
 
 
@@ -956,7 +956,7 @@ register(Formula(
     statement=r"\mathbf{R}(u) = (1-u)\mathbf{R}_0 + u\,\mathbf{R}_1 \quad \text{(entry by entry)}",
     inputs=(Arg("R0", (3, 3), "rotation"), Arg("R1", (3, 3), "rotation"), Arg("u", (), "parameter", "0 <= u <= 1")),
     output=Output("R", (3, 3), "matrix"),
-    oracle=_matrix_lerp,
+    oracle=matrix_lerp,
     tolerance=Tolerance(
         c=3.0,
         condition=r"kappa_{ij} = (|1-u||R0_{ij}| + |u||R1_{ij}|) / |R_{ij}|",

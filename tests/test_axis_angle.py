@@ -423,8 +423,8 @@ def test_oracle_is_exact_for_huge_rotation_vectors():
         want_w = MP.cos(t / 2)
     from fractions import Fraction
     rf = [Fraction(x) for x in r]
-    assert abs(S._rv_to_matrix(rf)[0][0] - want00) < MP.mpf(2) ** -150
-    assert abs(S._rv_to_quat(rf)[0] - want_w) < MP.mpf(2) ** -150
+    assert abs(S.rv_to_matrix(rf)[0][0] - want00) < MP.mpf(2) ** -150
+    assert abs(S.rv_to_quat(rf)[0] - want_w) < MP.mpf(2) ** -150
     assert abs(float(want00) - 0.4982270473445279) < 1e-15
 
 

@@ -34,8 +34,8 @@ def test_seed_matrix_is_consistent_and_transposed():
     assert _maxdiff(matmul(matmul(Fx, Fy), Fz), printed) < TINY
     for F, ax, a in ((Fx, "x", t[0]), (Fy, "y", t[1]), (Fz, "z", t[2])):
         assert _maxdiff(F, transpose(rotation3(ax, a))) < TINY
-    assert _maxdiff(printed, transpose(S._to_matrix(t, "xyz"))) < TINY
-    assert _maxdiff(printed, S._to_matrix(t, "XYZ")) > MP.mpf("0.1")
+    assert _maxdiff(printed, transpose(S.to_matrix(t, "xyz"))) < TINY
+    assert _maxdiff(printed, S.to_matrix(t, "XYZ")) > MP.mpf("0.1")
 
 
 def test_seed_moving_axes_expansion():
@@ -45,7 +45,7 @@ def test_seed_moving_axes_expansion():
     a, b, g = S.degrees(-60, 30, 45)
     one, two = S.seed_moving_axes(a, b, g)
     assert _maxdiff(one, matmul(rotation3("x", a), rotation3("y", b))) < TINY
-    XYZ = S._to_matrix([a, b, g], "XYZ")
+    XYZ = S.to_matrix([a, b, g], "XYZ")
     assert _maxdiff(two, XYZ) > MP.mpf("0.5")
     # R_y'(b) = R_x(a) R_y(b) R_x(-a); R_z''(g) = (R_x(a) R_y(b)) R_z(g) (R_x(a) R_y(b))^-1
     Rx, Ry, Rz = rotation3("x", a), rotation3("y", b), rotation3("z", g)
@@ -74,8 +74,8 @@ def test_seed_interpolation_midpoint():
     q = {k: S._to_quat(S.degrees(*v), "xyz") for k, v in
          (("start", S.INTERP_START), ("end", S.INTERP_END), ("mid", S.INTERP_MIDPOINT), ("lerp", S.INTERP_LERP),
           ("text", S.INTERP_SEED_TEXT))}
-    mid = SQ._to_matrix(_slerp_mid(q["start"], q["end"]))
-    R = {k: S._to_matrix(S.degrees(*v), "xyz") for k, v in
+    mid = SQ.to_matrix(_slerp_mid(q["start"], q["end"]))
+    R = {k: S.to_matrix(S.degrees(*v), "xyz") for k, v in
          (("start", S.INTERP_START), ("end", S.INTERP_END), ("mid", S.INTERP_MIDPOINT), ("lerp", S.INTERP_LERP),
           ("text", S.INTERP_SEED_TEXT))}
     deg = lambda A, B: MP.degrees(PE._geodesic(A, B))  # noqa: E731
@@ -100,11 +100,11 @@ def test_seed_general_rotation_naming():
     the moving-axes 'XYZ' (tx, ty, tz) = R_x R_y R_z; impl agrees bit for bit on the two names."""
     tx, ty, tz = MP.mpf("0.5"), MP.mpf("0.25"), MP.mpf("-0.75")
     seed = matmul(matmul(rotation3("z", tz), rotation3("y", ty)), rotation3("x", tx))
-    assert _maxdiff(S._to_matrix([tx, ty, tz], "xyz"), seed) < TINY
-    assert _maxdiff(S._to_matrix([tz, ty, tx], "ZYX"), seed) < TINY
-    assert _maxdiff(S._to_matrix([tx, ty, tz], "XYZ"), seed) > MP.mpf("0.1")
+    assert _maxdiff(S.to_matrix([tx, ty, tz], "xyz"), seed) < TINY
+    assert _maxdiff(S.to_matrix([tz, ty, tx], "ZYX"), seed) < TINY
+    assert _maxdiff(S.to_matrix([tx, ty, tz], "XYZ"), seed) > MP.mpf("0.1")
     for e in S.GENERAL_ROTATION_EXAMPLES:
-        assert _maxdiff(S._to_matrix(e.inputs["angles"], e.inputs["seq"]), e.expected) < TINY
+        assert _maxdiff(S.to_matrix(e.inputs["angles"], e.inputs["seq"]), e.expected) < TINY
     a = np.array([0.5, 0.25, -0.75])
     assert np.array_equal(I.euler_to_matrix(a, "xyz"), I.euler_to_matrix(a[::-1].copy(), "ZYX"))
 
@@ -113,7 +113,7 @@ def test_seed_reversal_example():
     """The seed's z-x-z Euler (-60, 30, 45) = z-x-z fixed (45, 30, -60), exactly in the oracle and bit for bit
     in impl."""
     a = S.degrees(-60, 30, 45)
-    assert _maxdiff(S._to_matrix(a, "ZXZ"), S._to_matrix(a[::-1], "zxz")) < TINY
+    assert _maxdiff(S.to_matrix(a, "ZXZ"), S.to_matrix(a[::-1], "zxz")) < TINY
     d = np.radians([-60.0, 30.0, 45.0])
     assert np.array_equal(I.euler_to_matrix(d, "ZXZ"), I.euler_to_matrix(d[::-1].copy(), "zxz"))
 
@@ -160,12 +160,12 @@ def test_lock_snap_costs_a_turn_by_s(seq):
         for _ in range(8):
             a, c = (MP.mpf(x) for x in rng.uniform(-3.1, 3.1, 2))
             s = MP.mpf(10) ** -12
-            Q = S._to_matrix([a, lock + (1 if rng.uniform() < 0.5 else -1) * s, c], seq)
+            Q = S.to_matrix([a, lock + (1 if rng.uniform() < 0.5 else -1) * s, c], seq)
             ang, m = S.angles_of(Q, seq, lock_below=1)
-            worst = max(worst, _geo(S._to_matrix(ang, seq), Q) / m)
+            worst = max(worst, _geo(S.to_matrix(ang, seq), Q) / m)
             free = list(ang)
             free[1] = S.angles_of(Q, seq)[0][1]  # atan2's b
-            snapped_b_off = max(snapped_b_off, _geo(S._to_matrix(free, seq), Q) / m)
+            snapped_b_off = max(snapped_b_off, _geo(S.to_matrix(free, seq), Q) / m)
     assert worst <= 1 + MP.mpf(10) ** -10, worst
     assert snapped_b_off > 1.9, snapped_b_off
 
@@ -183,13 +183,13 @@ def test_general_branch_residual_rho(seq):
         for _ in range(6):
             a, c = (MP.mpf(x) for x in rng.uniform(-3.1, 3.1, 2))
             up = seq.upper()
-            Q = S._to_matrix([a, S.lock_angles(up)[0] + off, c], up)
+            Q = S.to_matrix([a, S.lock_angles(up)[0] + off, c], up)
             s = abs(MP.cos(S.lock_angles(up)[0] + off)) if tait else abs(MP.sin(off))
             for delta in (MP.mpf(10) ** -8, MP.mpf(rng.uniform(-3, 3))):
                 ah = a + delta
                 m = [MP.cos(ah) * Q[j][n] + eps * MP.sin(ah) * Q[k][n] for n in range(3)]
                 cs = MP.atan2(eps * m[i], m[j]) if tait else MP.atan2(-eps * m[k], m[j])
-                rho = _geo(S._to_matrix([ah, S.lock_angles(up)[0] + off, cs], up), Q)
+                rho = _geo(S.to_matrix([ah, S.lock_angles(up)[0] + off, cs], up), Q)
                 assert rho <= 2 * s * (1 + s), (off, delta, rho / s)
                 if abs(delta) < 1e-6:
                     assert rho <= abs(delta) * s * (1 + MP.mpf(10) ** -6), (off, rho / (abs(delta) * s))
@@ -337,7 +337,7 @@ def test_to_matrix_gradient(backend, seq):
     for a in _to_matrix_points(seq):
         w = rng.uniform(0.5, 1.5, (3, 3))
         got = _autodiff(backend, I.euler_to_matrix, a, w, seq)
-        want = _oracle_grad(lambda x: S._to_matrix(x, seq), a, w)
+        want = _oracle_grad(lambda x: S.to_matrix(x, seq), a, w)
         assert np.all(np.isfinite(got))
         np.testing.assert_allclose(got, want, rtol=0, atol=64 * 2.0 ** -53 * max(1.0, np.abs(want).max()))
 
@@ -464,6 +464,6 @@ def test_to_matrix_bound_keeps_entries_a_lost_angle_barely_moves():
     bound = np.array([float(x) for x in component_bounds(get("euler.to_matrix"), ex,
                                                           np.dtype(np.float64))]).reshape(3, 3)
     assert bound[2, 2] < 0.05 and bound[0, 0] > 1, bound
-    exact = np.array([[float(x) for x in row] for row in S._to_matrix(**ex)])
+    exact = np.array([[float(x) for x in row] for row in S.to_matrix(**ex)])
     got = I.euler_to_matrix(np.array(angles), "XZX")
     assert np.all(np.abs(got - exact) <= bound), (got - exact, bound)

@@ -1,7 +1,8 @@
 """The import contract of the shipped package, read from the source (every import statement, at the
 top of a module or inside a function): the stages depend one way, spec <- impl <- properties <-
-crosscheck; no module imports the tests; and no two modules import each other, directly or round
-a longer loop (a registry loads its chapters from a module the chapters do not import)."""
+crosscheck; no module imports the tests; no two modules import each other, directly or round a
+longer loop (a registry loads its chapters from a module the chapters do not import); and no module
+uses another module's private names."""
 from __future__ import annotations
 
 import ast
@@ -24,6 +25,14 @@ def _modules() -> dict[str, Path]:
     return out
 
 
+def _source(node: ast.ImportFrom, package: str) -> str:
+    """The module a `from ... import` reads from, relative imports resolved against ``package``."""
+    if not node.level:
+        return node.module or ""
+    base = package.split(".")[: len(package.split(".")) - (node.level - 1)]
+    return ".".join(base + ([node.module] if node.module else []))
+
+
 def _imported(name: str, path: Path) -> list[tuple[str, int]]:
     """(module imported, line) for every import in the file: `from m import x` counts as m.x where
     that is a module, else as m; relative imports resolved."""
@@ -34,11 +43,7 @@ def _imported(name: str, path: Path) -> list[tuple[str, int]]:
         if isinstance(node, ast.Import):
             out += [(a.name, node.lineno) for a in node.names]
         elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")[: len(package.split(".")) - (node.level - 1)]
-                m = ".".join(base + ([node.module] if node.module else []))
-            else:
-                m = node.module or ""
+            m = _source(node, package)
             for a in node.names:
                 out.append((f"{m}.{a.name}" if f"{m}.{a.name}" in mods else m, node.lineno))
     return out
@@ -118,3 +123,44 @@ def test_the_cycle_finder_finds_a_cycle():
 def test_no_import_cycles():
     found = _cycles(_graph())
     assert not found, "\n".join(" <-> ".join(c) for c in found)
+
+
+def _private_uses(name: str, path: Path, mods: dict) -> list[str]:
+    """Uses in ``path`` of another module's private name (one leading underscore): `from m import _x`,
+    or `alias._x` where alias is a module of the package."""
+    package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    tree = ast.parse(path.read_text())
+    aliases, out = {}, []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            m = _source(node, package)
+            for a in node.names:
+                if f"{m}.{a.name}" in mods:
+                    aliases[a.asname or a.name] = f"{m}.{a.name}"
+                elif a.name.startswith("_") and not a.name.startswith("__"):
+                    out.append(f"{path.name}:{node.lineno} from {m} import {a.name}")
+        elif isinstance(node, ast.Import):
+            for a in node.names:
+                if a.name in mods and a.asname:
+                    aliases[a.asname] = a.name
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) and node.value.id in aliases
+                and node.attr.startswith("_") and not node.attr.startswith("__")):
+            out.append(f"{path.name}:{node.lineno} {node.value.id}.{node.attr}")
+    return out
+
+
+def test_no_module_uses_another_modules_private_names():
+    """What several modules share is public (impl's kernels, the spec's oracles, the laws' bound
+    arithmetic); a name with a leading underscore is its module's own."""
+    mods = _modules()
+    found = [u for n, p in mods.items() for u in _private_uses(n, p, mods)]
+    assert not found, "\n".join(found)
+
+
+def test_the_private_name_check_can_fail(tmp_path):
+    mods = {"cgconform.spec.exact": None, "cgconform.spec.probe": None}
+    probe = tmp_path / "probe.py"
+    probe.write_text("from .exact import _hidden, public\nfrom . import exact as X\n\nX._other(public)\nX.fine()\n")
+    assert _private_uses("cgconform.spec.probe", probe, mods) == ["probe.py:1 from cgconform.spec.exact import _hidden",
+                                                                  "probe.py:4 X._other"]

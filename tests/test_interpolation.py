@@ -228,7 +228,7 @@ def _speed(q0, a, b, q1, u):
     from cgconform.spec.exact import MP
 
     h = MP.mpf(2) ** -60
-    pa, pb = S._sph_bezier(q0, a, b, q1, MP.mpf(u) + h), S._sph_bezier(q0, a, b, q1, MP.mpf(u) - h)
+    pa, pb = S.sph_bezier(q0, a, b, q1, MP.mpf(u) + h), S.sph_bezier(q0, a, b, q1, MP.mpf(u) - h)
     return float(MP.sqrt(sum(((x - y) / (2 * h)) ** 2 for x, y in zip(pa, pb))))
 
 
@@ -245,7 +245,7 @@ def test_full_length_controls_stop_at_the_midpoint():
     assert max(abs(x - y) for x, y in zip(full_b, k[1])) < 1e-40
     for u, want in ((0.0, 1.2), (0.25, 0.3), (0.5, 0.0), (0.75, 0.3), (1.0, 1.2)):
         assert abs(_speed(k[1], full_a, full_b, k[2], u) - want) < 1e-12, u
-    a, b = S._controls(k[0], k[1], k[2])[0], S._controls(k[1], k[2], k[3])[1]
+    a, b = S.controls(k[0], k[1], k[2])[0], S.controls(k[1], k[2], k[3])[1]
     for u in (0.0, 0.25, 0.5, 0.75, 1.0):
         assert abs(_speed(k[1], a, b, k[2], u) - 0.4) < 1e-12, u
 
@@ -276,7 +276,7 @@ def test_bezier_cubic_bound_is_the_problems_not_the_matrix_forms(points, u):
     f = get("bezier.cubic")
     ex = {"points": [[Fraction(x) for x in row] for row in points], "u": Fraction(u)}
     bound = np.array([float(x) for x in component_bounds(f, ex, np.dtype(np.float64))])
-    exact = np.array([float(x) for x in S._cubic(**ex)])
+    exact = np.array([float(x) for x in S.cubic(**ex)])
     got = I.bezier_cubic(np.array(points), np.float64(u))
     assert np.all(np.abs(got - exact) <= bound), (got - exact, bound)
     mono = _monomial_cubic(np.array(points), np.float64(u))
@@ -298,7 +298,7 @@ def test_bezier_cubic_answers_where_the_monomial_coefficients_overflow(dtype):
         ex = {"points": [[Fraction(float(x)) for x in row] for row in P], "u": Fraction(float(U))}
         assert in_domain(f, ex, np.dtype(dtype))
         bound = np.array([float(x) for x in component_bounds(f, ex, np.dtype(dtype))])
-        exact = np.array([float(x) for x in S._cubic(**ex)])
+        exact = np.array([float(x) for x in S.cubic(**ex)])
         got = np.asarray(I.bezier_cubic(P, U), dtype=np.float64)
         assert np.all(np.abs(got - exact) <= bound), (u, got - exact, bound)
         with np.errstate(over="ignore", invalid="ignore"):

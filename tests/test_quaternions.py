@@ -18,8 +18,8 @@ def test_seed_matrix_is_the_transpose():
     (0, 1), the seed's own R_z(t) has -sin t; the spec's matrix is R_z(t), and q [0, e_x] q^-1 is its
     first column."""
     t = Fraction(1, 3)
-    q = S._from_axis_angle([0, 0, 1], t)
-    R = S._to_matrix(q)
+    q = S.from_axis_angle([0, 0, 1], t)
+    R = S.to_matrix(q)
     Rz = T.rotation3("z", t)
     assert all(abs(R[i][j] - Rz[i][j]) < MP.mpf(10) ** -50 for i in range(3) for j in range(3))
     w, x, y, z = q

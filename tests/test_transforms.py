@@ -20,7 +20,7 @@ def test_seed_translation_is_not_linear():
     map fixes the origin and is additive; the translation does neither, on the exact oracle and
     on impl."""
     t = [Fraction(1), Fraction(-2), Fraction(3)]
-    T = S._translation(t)
+    T = S.translation_matrix(t)
     origin = S.matvec(T, [0, 0, 0, 1])
     assert origin[:3] == t  # T(0) = t, not 0
     p, q = [Fraction(1), Fraction(0), Fraction(2)], [Fraction(-1), Fraction(5), Fraction(1)]

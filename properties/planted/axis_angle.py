@@ -219,7 +219,7 @@ def _interp_with(a1, theta1, a2, theta2, k, phi=None, B_unit=True, guard=True, r
     if phi is None:
         phi = xp.atan2(n, d)
     if guard:
-        B = np.asarray(A._defined_perpendicular(xp, a1))
+        B = np.asarray(A.defined_perpendicular(xp, a1))
         B = np.where((n > 0)[..., None], c / np.where(n > 0, n, 1)[..., None], B)
     else:
         B = c / n[..., None]
@@ -261,11 +261,11 @@ class _plain_cross:
     absolute, all of the direction of a x b lost near antiparallel, so B leaves the plane normal to a)."""
 
     def __enter__(self):
-        self.saved = A._cross_accurate
-        A._cross_accurate = lambda xp, a, b: A._cross(xp, a, b)
+        self.saved = A.cross_accurate
+        A.cross_accurate = lambda xp, a, b: A.plain_cross(xp, a, b)
 
     def __exit__(self, *exc):
-        A._cross_accurate = self.saved
+        A.cross_accurate = self.saved
 
 
 def _ip_plain_cross(a1, theta1, a2, theta2, k):
@@ -343,7 +343,7 @@ PLANTED = [
             "where quat.from_matrix gives w < 0"),
     Planted("aa_from_matrix_snaps_small", FM, _fm_snaps_small, (f"{FM}:accuracy",),
             "the identity's [0, e_x] for every rotation below 1e-14 rad (an absolute bound passes it)"),
-    Planted("aa_from_matrix_unchecked", FM, _unchecked(A._aa_from_matrix_core), (f"{FM}:rejects",),
+    Planted("aa_from_matrix_unchecked", FM, _unchecked(A.aa_from_matrix_core), (f"{FM}:rejects",),
             "no orthonormality or det check: a reflection gets an axis and an angle"),
     nan_swallowed(FM),
     # rotvec.to_matrix
@@ -402,7 +402,7 @@ PLANTED = [
             "as a wrong answer (tests/test_planted.py)"),
     Planted("rotvec_from_matrix_snaps_small", "rotvec.from_matrix", _rv_fm_snaps_small,
             ("rotvec.from_matrix:accuracy",), "0 for every rotation below 1e-14 rad (an absolute bound passes it)"),
-    Planted("rotvec_from_matrix_unchecked", "rotvec.from_matrix", _unchecked(A._rv_from_matrix_core),
+    Planted("rotvec_from_matrix_unchecked", "rotvec.from_matrix", _unchecked(A.rv_from_matrix_core),
             ("rotvec.from_matrix:rejects",), "no orthonormality or det check"),
     nan_swallowed("rotvec.from_matrix"),
     # axis_angle.interpolate

@@ -8,13 +8,13 @@ from cgconform.properties.batches import ARRAY_KINDS_EXCLUDED
 from cgconform.spec import all_formulas
 
 from . import Planted
-from .generic import _impl
+from .generic import numpy_op
 
 
 def wrong_for_a_batch_of_one(formula) -> Planted:
     """impl, but for a batch of one (the first array input's batch shape (1,)) the answer moved by
     0.5 + |answer| / 4 (a flipped answer for yes/no outputs): wrong at any scale, in any answer set."""
-    op = _impl(formula.id)
+    op = numpy_op(formula.id)
     first = next(a for a in formula.inputs if a.kind not in ARRAY_KINDS_EXCLUDED)
 
     def fn(**kw):

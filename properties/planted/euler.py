@@ -49,7 +49,7 @@ def _tm_seed_moving_axes(angles, seq):
     (the second formula of 'Euler Angle rotations about moving axes', for its axes i, j, k)."""
     if seq.islower():
         return np.asarray(EI.euler_to_matrix(angles, seq))
-    EI._axes(seq)
+    EI.parse_seq(seq)
     i, j, k = seq.lower()
     a, b, g = angles[..., 0], angles[..., 1], angles[..., 2]
     M = _R(i, a)
@@ -160,7 +160,7 @@ def _fm_independent(R, seq):
         a, b, c, s = _independent(R, i, j, k)
     else:  # extrinsic (a, b, c) = intrinsic reversed (c, b, a)
         c, b, a, s = _independent(R, k, j, i)
-    out = np.asarray(EI._wrap(np, np.stack([a, b, c], axis=-1).astype(R.dtype)))
+    out = np.asarray(EI.wrap_pi(np, np.stack([a, b, c], axis=-1).astype(R.dtype)))
     locked = s <= S.LOCK_TOL * np.finfo(R.dtype).eps / 2
     return np.where(locked[..., None], good, out).astype(R.dtype)
 
@@ -177,7 +177,7 @@ def _fm_wide_lock(R, seq):
     """The lock threshold 8 LOCK_TOL u instead of LOCK_TOL u: rotations up to ~128u from the lock are
     snapped (middle angle the lock angle, third 0), a turn by s and a middle angle off by s."""
     np.asarray(EI.euler_from_matrix(R, seq))  # the checks
-    return np.asarray(EI._extract(np, _np_step(R), seq, WIDE_LOCK))
+    return np.asarray(EI.extract_angles(np, _np_step(R), seq, WIDE_LOCK))
 
 
 def _lock_flipped(out, seq):
@@ -192,7 +192,7 @@ def _lock_flipped(out, seq):
             if c == 0 and b == float(np.asarray(float(lk), dtype=out.dtype)):
                 sigma = S.lock_sign(seq, lk)
                 out[idx] = [0.0, b, sigma * a]
-    return np.asarray(EI._wrap(np, out)).astype(out.dtype)
+    return np.asarray(EI.wrap_pi(np, out)).astype(out.dtype)
 
 
 def _fm_lock_flipped(R, seq):
@@ -215,7 +215,7 @@ def _fm_unchecked(R, seq):
     """The extraction without the rotation check: a reflection or a scaled matrix silently gets angles."""
     import array_api_compat
 
-    return np.asarray(EI._extract(array_api_compat.array_namespace(R), R, seq))
+    return np.asarray(EI.extract_angles(array_api_compat.array_namespace(R), R, seq))
 
 
 def _fm_lenient(R, seq):
@@ -237,7 +237,7 @@ def _fq_normalises(q, seq):
 def _fq_wide_lock(q, seq):
     """from_quat with the lock threshold 8 LOCK_TOL u (see _fm_wide_lock)."""
     np.asarray(EI.euler_from_quat(q, seq))  # the checks
-    return np.asarray(EI._extract(np, np.asarray(EI._quat_rotation(np, q)), seq, WIDE_LOCK))
+    return np.asarray(EI.extract_angles(np, np.asarray(EI.quat_rotation(np, q)), seq, WIDE_LOCK))
 
 
 def _fq_lock_flipped(q, seq):

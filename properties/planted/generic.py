@@ -8,13 +8,13 @@ from cgconform.properties.target import ImplTarget
 from . import Planted
 
 
-def _impl(fid):
+def numpy_op(fid):
     return ImplTarget("numpy")._ops()[fid]
 
 
 def nan_swallowed(fid: str) -> Planted:
     """Sanitises its output (np.nan_to_num): a NaN input comes back as a finite answer."""
-    op = _impl(fid)
+    op = numpy_op(fid)
 
     def fn(**kw):
         return np.nan_to_num(np.asarray(op(**kw)), nan=0.0)
@@ -25,7 +25,7 @@ def nan_swallowed(fid: str) -> Planted:
 
 def float32_inside(fid: str, catches: tuple, name: str | None = None) -> Planted:
     """Computes in float32 whatever it is given: float64 results lose half their digits."""
-    op = _impl(fid)
+    op = numpy_op(fid)
 
     def fn(**kw):
         kw32 = {k: (v.astype(np.float32) if isinstance(v, np.ndarray) and v.dtype == np.float64 else v)

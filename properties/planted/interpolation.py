@@ -175,7 +175,8 @@ def _third(q, a, b):
     t = np.asarray(1 / 3, dtype=q.dtype)
     a, b = a.astype(q.dtype), b.astype(q.dtype)
     xp = xp_of(q)
-    return np.stack([np.asarray(I._slerp(xp, q, a, t)), np.asarray(I._slerp(xp, q, b, t))], axis=-2).astype(q.dtype)
+    return np.stack([np.asarray(I.slerp_unchecked(xp, q, a, t)), np.asarray(I.slerp_unchecked(xp, q, b, t))],
+                    axis=-2).astype(q.dtype)
 
 
 def _controls_bisect_without_double(q_prev, q, q_next):
