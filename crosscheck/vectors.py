@@ -27,7 +27,7 @@ from .vectors_judge import (VectorsError, Outcome, case_of, check, check_group, 
                             replay_command, run_test, skip_reason, skipped_group)
 from .vectors_record import diff, load_record, record, record_of  # noqa: F401
 from .vectors_schema import (DTYPES, EQUIVALENCES, EXPECTS, NOTES, RULES, SCHEMA, SCHEMA_NAME,  # noqa: F401
-                             SCHEMA_VERSION, like, nest, num, round_up, unnum)
+                             SCHEMA_VERSION, like, nest, num, round_up, schema_bytes, unnum)
 
 THRESHOLD = 1e-3  # "near" for the regime flags: within 1e-3 (radians, or relative) of the edge
 
@@ -574,7 +574,7 @@ def export(out: Path, ids=None, progress=None, memo_dir=None) -> list[Path]:
     from .memo import Memo
 
     out.mkdir(parents=True, exist_ok=True)
-    (out / "schema.json").write_text(json.dumps(SCHEMA, indent=1) + "\n")
+    (out / "schema.json").write_bytes(schema_bytes())  # the package's own, beside the files it describes
     paths = []
     formulas = [f for f in all_formulas() if not ids or f.id in ids]
     memo = Memo(memo_dir) if memo_dir else None

@@ -3,6 +3,7 @@ JSON Schema (written as vectors/schema.json by export), and how numbers are writ
 round-trip decimals; non-finite values as "NaN", "Infinity", "-Infinity")."""
 from __future__ import annotations
 
+import json
 import math
 
 
@@ -82,89 +83,18 @@ EXPECTS = {
 }
 
 
-# The JSON Schema of a vectors file (written as vectors/schema.json by export).
-# A value and a tolerance are written as type lists, not anyOf alternatives: the same files are
-# valid, and jsonschema checks them 2.5 times as fast (it tries each alternative of an anyOf).
+# A number where NaN and the infinities are written as strings (the record's schema uses it too).
 NUMBER = {"anyOf": [{"type": "number"}, {"enum": ["NaN", "Infinity", "-Infinity"]}]}
-_VALUE = {"type": ["number", "string", "boolean", "null", "array"], "items": {"$ref": "#/$defs/value"}}  # NaN: a string
-_TOL = {"type": ["number", "string", "array"], "minimum": 0, "if": {"type": "string"}, "then": {"const": "Infinity"},
-        "items": {"$ref": "#/$defs/tolerance"}}
-SCHEMA = {
-    "$schema": "https://json-schema.org/draft/2020-12/schema",
-    "$id": "https://cgconform.invalid/vectors/schema.json",
-    "title": f"{SCHEMA_NAME} {SCHEMA_VERSION}: conformance vectors of one spec ID",
-    "type": "object",
-    "$defs": {
-        "value": _VALUE,
-        "tolerance": _TOL,
-        "test": {
-            "type": "object",
-            "required": ["tcId", "comment", "flags", "inputs", "result", "expected"],
-            "additionalProperties": False,
-            "properties": {
-                "tcId": {"type": "integer", "minimum": 1},
-                "comment": {"type": "string"},
-                "flags": {"type": "array", "items": {"enum": sorted(NOTES)}, "uniqueItems": True},
-                "inputs": {"type": "object", "additionalProperties": {"$ref": "#/$defs/value"}},
-                "result": {"enum": ["valid", "acceptable", "invalid"]},
-                "equivalence": {"enum": sorted(EQUIVALENCES)},
-                "expected": {"$ref": "#/$defs/value"},
-                "tolerance": {"$ref": "#/$defs/tolerance"},
-                "expect": {"enum": sorted(EXPECTS)},
-                "rotation": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}},
-                "rotationTolerance": {"type": "number", "minimum": 0},
-                "outerJudged": {"type": "boolean"},
-                "axisNormTolerance": {"type": "number", "minimum": 0},
-                "trace": {"type": "number"},
-                "traceTolerance": {"type": "number", "minimum": 0},
-                "toleranceFTZ": {"$ref": "#/$defs/tolerance"},
-                "argument": {"type": "string"},
-            },
-            "allOf": [
-                {"if": {"properties": {"result": {"const": "invalid"}}},
-                 "then": {"required": ["expect"], "properties": {"expected": {"type": "null"}}}},
-                {"if": {"properties": {"result": {"const": "acceptable"}}},
-                 "then": {"required": ["equivalence"], "properties": {"equivalence": {"not": {"const": "none"}}}}},
-                {"if": {"properties": {"result": {"const": "valid"}}}, "then": {"not": {"required": ["equivalence"]}}},
-                {"if": {"properties": {"equivalence": {"const": "euler-set"}}, "required": ["equivalence"]},
-                 "then": {"required": ["rotation", "rotationTolerance", "outerJudged", "tolerance"]}},
-                {"if": {"properties": {"equivalence": {"const": "unit-axis"}}, "required": ["equivalence"]},
-                 "then": {"required": ["axisNormTolerance", "tolerance"]}},
-                {"if": {"required": ["traceTolerance"]}, "then": {"required": ["trace", "tolerance"]}},
-                {"if": {"properties": {"equivalence": {"const": "any-of"}}, "required": ["equivalence"]},
-                 "then": {"properties": {"expected": {"type": "array", "minItems": 2},
-                                         "tolerance": {"type": "array", "minItems": 2}}}},
-            ],
-        },
-    },
-    "required": ["schema", "schemaVersion", "specId", "specVersion", "generatedBy", "conventions", "inputs", "output",
-                 "metric", "bound", "nanPolicy", "numberOfTests", "notes", "testGroups"],
-    # a file whose metric is not exact has a tolerance on every test that is not invalid
-    "if": {"properties": {"metric": {"not": {"const": "exact"}}}},
-    "then": {"properties": {"testGroups": {"items": {"properties": {"tests": {"items": {
-        "if": {"properties": {"result": {"not": {"const": "invalid"}}}}, "then": {"required": ["tolerance"]}}}}}}}},
-    "properties": {
-        "schema": {"const": SCHEMA_NAME},
-        "schemaVersion": {"const": SCHEMA_VERSION},
-        "specId": {"type": "string", "pattern": "^[a-z0-9_]+\\.[a-z0-9_.]+$"},
-        "specVersion": {"type": "string"},
-        "generatedBy": {"type": "string"},
-        "conventions": {"type": "array", "items": {"type": "string"}},
-        "inputs": {"type": "array", "items": {"type": "object", "required": ["name", "shape", "kind"]}},
-        "output": {"type": "object", "required": ["name", "shape", "kind"]},
-        "metric": {"enum": ["exact", "absolute error per component"]},
-        "bound": {"oneOf": [{"type": "null"}, {"type": "object", "required": ["rule", "c", "condition", "why"]}]},
-        "nanPolicy": {"enum": ["propagate", "raise"]},
-        "numberOfTests": {"type": "integer", "minimum": 1},
-        "notes": {"type": "object", "additionalProperties": {
-            "type": "object", "required": ["bugType", "description"]}},
-        "testGroups": {"type": "array", "minItems": 1, "items": {
-            "type": "object", "required": ["dtype", "law", "type", "tests"],
-            "properties": {"dtype": {"enum": list(DTYPES)}, "law": {"type": "string"},
-                           "type": {"enum": ["conformance", "invalid"]},
-                           "tests": {"type": "array", "minItems": 1, "items": {"$ref": "#/$defs/test"}}}}},
-    },
-}
+
+
+def schema_bytes() -> bytes:
+    """vectors/schema.json, the JSON Schema of a vectors file: package data beside the vectors."""
+    from importlib.resources import files
+
+    return files("cgconform.vectors").joinpath("schema.json").read_bytes()
+
+
+SCHEMA = json.loads(schema_bytes())
 
 
 # --- numbers ---------------------------------------------------------------------------------------

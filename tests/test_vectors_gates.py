@@ -381,3 +381,22 @@ def test_a_malformed_record_exits_2_with_the_path_and_the_rule(tmp_path):
             (said, r.stderr)
     r = cli("diff", rec, "--target", "tests.targets:UserNorm")
     assert r.returncode == 0 and "0 regressions" in r.stdout, r.stdout + r.stderr  # the good record diffs clean
+
+
+def test_the_schema_file_names_what_the_code_writes():
+    """vectors/schema.json is kept by hand beside the vectors; the names the export writes and the
+    judge reads (flags, equivalences, expects, rules, dtypes, the schema's name and version) must be
+    the file's, so the two cannot drift apart."""
+    from cgconform.crosscheck import vectors_schema as VS
+
+    s = json.loads((VEC / "schema.json").read_text())
+    test = s["$defs"]["test"]["properties"]
+    assert test["flags"]["items"]["enum"] == sorted(VS.NOTES)
+    assert test["equivalence"]["enum"] == sorted(VS.EQUIVALENCES)
+    assert test["expect"]["enum"] == sorted(VS.EXPECTS)
+    assert set(VS.RULES) <= set(test)  # each rule is a test field the schema allows
+    top = s["properties"]
+    assert top["schema"]["const"] == VS.SCHEMA_NAME and top["schemaVersion"]["const"] == VS.SCHEMA_VERSION
+    assert top["testGroups"]["items"]["properties"]["dtype"]["enum"] == list(VS.DTYPES)
+    assert s["title"] == f"{VS.SCHEMA_NAME} {VS.SCHEMA_VERSION}: conformance vectors of one spec ID"
+    assert VS.SCHEMA == s
