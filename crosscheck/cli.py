@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
 import sys
 import textwrap
@@ -11,18 +10,10 @@ import time
 from pathlib import Path
 
 from .check import EXIT_OK, EXIT_USAGE, EXIT_VIOLATION
-
-GATE_EXITS = """exit codes:
-  0  every check holds (failures that --known lists hold)
-  1  a check is violated: a law or test group failed, the target crashed or hung
-  2  the gate is broken: a target named was not checked (not installed; installed, but its
-     import raised; its adapter failed to start) or judged no case (an --id it lacks, a --dtype
-     it does not compute in, every law or group skipped); or a usage error or a malformed input
-     file (vectors, known deviations). With several targets, 2 comes before 1."""
-
-
-def _err(msg: str) -> None:
-    print(msg, file=sys.stderr, flush=True)
+from .cli_vectors import (cmd_diff, cmd_record, cmd_vectors_check, cmd_vectors_export,  # noqa: F401
+                          cmd_vectors_tightness, default_vectors_dir)
+from .console import (GATE_EXITS, err, json_alone_on_stdout, names_known, progress, progress_done, show,
+                      target_by_name, verdict, write_json)
 
 
 # --- spec -------------------------------------------------------------------------------------
@@ -51,7 +42,7 @@ def cmd_spec_show(args) -> int:
     try:
         f = get(args.id)
     except KeyError as e:
-        _err(str(e.args[0]))
+        err(str(e.args[0]))
         return EXIT_USAGE
     out = [f"{f.id}: {f.title}", f"  chapter {f.chapter}, seed section: {f.section}", "",
            "  statement:", f"    {f.statement}", "", "  inputs:"]
@@ -99,7 +90,7 @@ def cmd_spec_coverage(args) -> int:
 
     def progress(i, n, name):
         if not args.quiet:
-            _err(f"[{i + 1:3}/{n}] planted bug {name}")
+            err(f"[{i + 1:3}/{n}] planted bug {name}")
 
     not_run: dict = {}
     rows = coverage(ids, run_planted=not args.declared, progress=progress, not_run=not_run)
@@ -208,10 +199,10 @@ def cmd_run(args) -> int:
             if not args.quiet:
                 for _, rep in reps:
                     if rep.status != "checked":
-                        _err(f"{rep.name:17} {rep.status}: {rep.reason}")
+                        err(f"{rep.name:17} {rep.status}: {rep.reason}")
                     else:
                         bad = sum(r["status"] in ("fail", "error") for r in rep.results)
-                        _err(f"{rep.name:17} {rep.version:12} {len(rep.results):4} law runs, {bad:3} failing, "
+                        err(f"{rep.name:17} {rep.version:12} {len(rep.results):4} law runs, {bad:3} failing, "
                              f"{time.time() - t1:6.1f}s")
         return reps
 
@@ -237,43 +228,12 @@ def cmd_run(args) -> int:
     out.mkdir(parents=True, exist_ok=True)
     (out / "run.json").write_text(json.dumps(report, indent=1))
     (out / "run.md").write_text(summary_markdown(results, cols, report, merge=True))
-    _err(f"report: {out / 'run.md'}, {out / 'run.json'} ({report['seconds']} s)")
+    err(f"report: {out / 'run.md'}, {out / 'run.json'} ({report['seconds']} s)")
     impl_bad = any(r.status in ("fail", "error") for r in results if r.target.startswith("impl-"))
     suite_bad = any(r.status == "error" and r.message.startswith("the law raised") for r in results)
     # the run is a survey: other libraries' findings are its output, not its failure; impl failing
     # any law, a law's own code failing on any target, or a target that cannot run at all, is
     return EXIT_VIOLATION if impl_bad or suite_bad or any(r.status == "error" for r in reports) else EXIT_OK
-
-
-def _target_by_name(name: str):
-    from .targets import UnknownTarget, make_target
-
-    try:
-        return make_target(name)
-    except UnknownTarget as e:
-        raise KeyError(e.args[0]) from None
-
-
-def _show(reports, stale, known_file, what):
-    """The table of the checked targets, the failures accepted as known, the stale deviations."""
-    from cgconform.properties import LawResult
-
-    from .report import summary_table
-
-    checked = [r for r in reports if r.status == "checked"]
-
-    class _T:  # what the table needs of a target
-        def __init__(self, rep):
-            self.name, self.version, self.flushes_subnormals = rep.name, rep.version, False
-
-    if checked:
-        print(summary_table([LawResult.from_json(r) for rep in checked for r in rep.results], [_T(r) for r in checked]))
-    accepted = sum(r["status"] == "known" for rep in checked for r in rep.results)
-    if accepted:
-        print(f"\n{accepted} failing {what} accepted as known deviations ({known_file})")
-    for d in stale:
-        print(f"stale known deviation (nothing fails there now on {d['targetName']}): {d['law']}"
-              + (f" [{d['dtype']}]" if d.get("dtype") else ""))
 
 
 def cmd_check(args) -> int:
@@ -282,7 +242,7 @@ def cmd_check(args) -> int:
 
     from .check import check_with_variants, junit_xml
 
-    if not _names_known("check", args.target):
+    if not names_known("check", args.target):
         return EXIT_USAGE
     from . import known as K
 
@@ -293,53 +253,27 @@ def cmd_check(args) -> int:
         t0 = time.time()
         # the target, then (--variants) each of its API variants as a target of its own, "name[variant]"
         reps = check_with_variants(name, laws, args.dtype or DTYPES, args.profile, args.seed, args.timeout,
-                                   _progress(args, name), variants=args.variants)
-        _progress_done(args)
+                                   progress(args, name), variants=args.variants)
+        progress_done(args)
         for given, rep in reps:
             reports.append(rep)
             st, note = K.apply(rep.results, known, (given, rep.name), vectors=False)
             stale += [dict(d, targetName=rep.name) for d in st]
             if note:
-                _err(f"{given}: {note}")
+                err(f"{given}: {note}")
             if rep.status == "checked" and not args.quiet:
                 n_bad = sum(r["status"] in ("fail", "error") for r in rep.results)
-                _err(f"{rep.name} {rep.version}: {len(rep.results)} law runs, {n_bad} failing")
+                err(f"{rep.name} {rep.version}: {len(rep.results)} law runs, {n_bad} failing")
         if not args.quiet:
-            _err(f"{name}: {time.time() - t0:.1f}s")
-    _show(reports, stale, args.known, "law runs")
+            err(f"{name}: {time.time() - t0:.1f}s")
+    show(reports, stale, args.known, "law runs")
     data = {"profile": args.profile, "seed": args.seed, "targets": [r.to_json() for r in reports]}
     if args.known:
         data["staleDeviations"] = stale
     write_json(args.json, data)
     if args.junit:
         Path(args.junit).write_text(junit_xml(reports))
-    return _verdict("check", reports, "law runs")
-
-
-def _names_known(cmd, names) -> bool:
-    """False, after saying so, when a name is no target's: a usage error, before anything runs."""
-    from .targets import UnknownTarget, make_target, target_names
-
-    for name in names:
-        if name in target_names():
-            continue  # known; whether it loads is the worker's to report (in its own process)
-        try:
-            make_target(name)
-        except UnknownTarget as e:
-            _err(f"cgconform {cmd}: {e.args[0]}")
-            return False
-        except Exception:  # noqa: BLE001 - not installed, or crashing while it loads: the worker reports it
-            pass
-    return True
-
-
-def _verdict(cmd, reports, what) -> int:
-    """The exit code of a gate (check.exit_code), after saying why for each target it checked nothing on."""
-    from .check import exit_code, unchecked
-
-    for why in unchecked(reports, what):
-        _err(f"cgconform {cmd}: {why}")
-    return exit_code(reports)
+    return verdict("check", reports, "law runs")
 
 
 def cmd_replay(args) -> int:
@@ -348,10 +282,10 @@ def cmd_replay(args) -> int:
 
     try:
         law = get_law(args.law)
-        target = _target_by_name(args.target)
+        target = target_by_name(args.target)
         case = case_from_json(json.loads(args.case))
     except (KeyError, ValueError) as e:
-        _err(f"cgconform replay: {e}")
+        err(f"cgconform replay: {e}")
         return EXIT_USAGE
     try:
         r = run_once(law, target, case)  # as the runner judges each case (the flush check first)
@@ -368,207 +302,6 @@ def cmd_replay(args) -> int:
     return EXIT_OK
 
 
-# --- vectors, record, diff -------------------------------------------------------------------------
-
-def default_vectors_dir() -> Path:
-    """The committed conformance vectors, package data of cgconform (cgconform.vectors: the checkout's
-    vectors/ in an editable install, site-packages/cgconform/vectors in a wheel's)."""
-    from importlib.resources import files
-
-    return Path(str(files("cgconform.vectors")))
-
-
-def _docs(args, every_id=True):
-    """(folder, docs): the vectors asked for; VectorsError (exit 2, main) when there are none or a
-    file is malformed."""
-    from . import vectors as V
-
-    folder = Path(args.vectors) if args.vectors else default_vectors_dir()
-    return folder, V.load(folder, args.id, every_id)
-
-
-def cmd_vectors_export(args) -> int:
-    from . import vectors as V
-
-    out = Path(args.out) if args.out else default_vectors_dir()
-    t0 = time.time()
-
-    def progress(i, n, fid):
-        if not args.quiet and sys.stderr.isatty():
-            print(f"\r{i + 1}/{n} {fid}"[:100].ljust(100), end="", file=sys.stderr, flush=True)
-
-    from .lint import LintError
-
-    try:
-        paths = V.export(out, args.id, progress, memo_dir=args.memo)
-    except LintError as e:
-        if not args.quiet and sys.stderr.isatty():
-            print("\r" + " " * 100 + "\r", end="", file=sys.stderr)
-        print(f"error: {e}\n(the files are written, to be read; the export failed)", file=sys.stderr)
-        return EXIT_VIOLATION
-    if not args.quiet and sys.stderr.isatty():
-        print("\r" + " " * 100 + "\r", end="", file=sys.stderr)
-    n = sum(json.loads(p.read_text())["numberOfTests"] for p in paths)
-    print(f"wrote {len(paths)} vectors files ({n} tests) and schema.json to {out} in {time.time() - t0:.0f}s")
-    if V.LINT_KNOWN:
-        ids = sorted({p.split(" ", 1)[0] for p in V.LINT_KNOWN})
-        tests = {p.split(":", 1)[0] for p in V.LINT_KNOWN}  # "ID tcId N (dtype)"
-        print(f"tolerance lint: {len(tests)} tests of {len(ids)} IDs still accept a wrong answer ({len(V.LINT_KNOWN)} "
-              "wrong answers accepted), known and "
-              f"listed in crosscheck/lint.py KNOWN ({', '.join(ids)})")
-    return EXIT_OK
-
-
-def _progress(args, name):
-    def progress(i, n, law, dtype):
-        if not getattr(args, "quiet", False) and sys.stderr.isatty():
-            print(f"\r{name}: {i + 1}/{n} {law} {dtype}"[:110].ljust(110), end="", file=sys.stderr, flush=True)
-
-    return progress
-
-
-def _progress_done(args):
-    if not getattr(args, "quiet", False) and sys.stderr.isatty():
-        print("\r" + " " * 110 + "\r", end="", file=sys.stderr)
-
-
-def cmd_vectors_check(args) -> int:
-    """Targets against the vectors, each in its own process (check.check_vectors), reported as
-    `cgconform check` reports (table, JSON, JUnit, exit code)."""
-    from . import known as K
-    from . import vectors as V
-    from .check import check_vectors, junit_xml
-
-    folder, docs = _docs(args)
-    known = K.load(args.known) if args.known else None
-    if not _names_known("vectors check", args.target):
-        return EXIT_USAGE
-    reports, stale = [], []
-    for name in args.target:
-        t0 = time.time()
-        rep = check_vectors(name, docs, args.dtype or V.DTYPES, set(args.tc) if args.tc else None, args.timeout,
-                            progress=_progress(args, name))
-        _progress_done(args)
-        reports.append(rep)
-        if rep.status != "checked":
-            continue
-        st, note = K.apply(rep.results, known, (name, rep.name), vectors=True)
-        stale += [dict(d, targetName=rep.name) for d in st]
-        if note:
-            _err(f"{name}: {note}")
-        if not args.quiet:
-            n_bad = sum(r["status"] in ("fail", "error") for r in rep.results)
-            n = sum(r["examples"] for r in rep.results)
-            _err(f"{rep.name} {rep.version}: {n} tests in {len(rep.results)} groups, {n_bad} groups failing, "
-                 f"{time.time() - t0:.1f}s")
-    _show(reports, stale, args.known, "groups")
-    data = {"profile": "vectors", "vectors": str(folder), "targets": [r.to_json() for r in reports],
-            "staleDeviations": stale}
-    write_json(args.json, data)
-    if args.junit:
-        Path(args.junit).write_text(junit_xml(reports))
-    return _verdict("vectors check", reports, "groups")
-
-
-def _recorded(cmd, args, docs, judged=True):
-    """(report, record) of the target on every test of ``docs``, in its own process (the path
-    `vectors check` takes); (report, None) after saying why when it did not load, or (``judged``)
-    judged nothing."""
-    from . import vectors as V
-    from .check import check_vectors, unchecked
-
-    outcomes: dict = {}
-    rep = check_vectors(args.target, docs, V.DTYPES, None, args.timeout, outcomes, _progress(args, args.target))
-    _progress_done(args)
-    problems = unchecked([rep], "groups") if judged or rep.status != "checked" else []
-    for why in problems:
-        _err(f"cgconform {cmd}: {why}")
-    return rep, None if problems else V.record_of(rep.name, rep.version, docs, outcomes)
-
-
-def cmd_vectors_tightness(args) -> int:
-    """tolerance / error per ID, from a record (``--record``) or a fresh one of ``--target``."""
-    from . import lint as L
-    from . import vectors as V
-
-    if bool(args.record) == bool(args.target):
-        _err("cgconform vectors tightness: give --record FILE or --target NAME (one of them)")
-        return EXIT_USAGE
-    rec = V.load_record(args.record) if args.record else _record_now("vectors tightness", args)[1]
-    if rec is None:
-        return EXIT_USAGE
-    rows = L.tightness(rec)
-    if not rows:
-        _err("cgconform vectors tightness: the record holds no test judged against a tolerance")
-        return EXIT_USAGE
-    print(L.tightness_table(rows))
-    write_json(args.json, {"target": rec["target"], "version": rec["version"], "ids": rows})
-    return EXIT_OK
-
-
-def _record_now(cmd, args):
-    """(report, record) of ``args.target`` on the vectors now; (None, None) after saying why not."""
-    _, docs = _docs(args)
-    if not _names_known(cmd, [args.target]):
-        return None, None
-    return _recorded(cmd, args, docs)
-
-
-def cmd_record(args) -> int:
-    rep, rec = _record_now("record", args)
-    if rec is None:
-        return EXIT_USAGE
-    Path(args.out).write_text(json.dumps(rec, indent=0, allow_nan=False) + "\n")
-    counts = {}
-    for c in rec["cases"].values():
-        counts[c["status"]] = counts.get(c["status"], 0) + 1
-    print(f"recorded {rep.name} {rep.version} on {len(rec['cases'])} tests ("
-          + ", ".join(f"{v} {k}" for k, v in sorted(counts.items())) + f") to {args.out}")
-    return EXIT_OK
-
-
-def cmd_diff(args) -> int:
-    """The target now against its record: exit 1 on a regression; 2 when the record is malformed or
-    holds nothing judged, or the target does not load."""
-    from . import vectors as V
-
-    before = V.load_record(args.record)
-    if not any(c["status"] in ("pass", "fail") for c in before["cases"].values()):
-        _err(f"cgconform vectors diff: {args.record} holds no test that passed or failed: nothing to compare")
-        return EXIT_USAGE
-    # every ID asked for must have vectors; of the record's own, those still there are compared
-    every_id = bool(args.id)
-    args.id = args.id or sorted(before["vectors"])
-    folder, docs = _docs(args, every_id)
-    if not _names_known("diff", [args.target]):
-        return EXIT_USAGE
-    rep, after = _recorded("diff", args, docs, judged=False)  # judging nothing now: what passed is no longer run
-    if after is None:
-        return EXIT_USAGE
-    d = V.diff(before, after, args.factor)
-    print(f"{before.get('target')} {d['versions']['before']} (recorded) -> {rep.name} {d['versions']['after']} (now)")
-    labels = {"newlyFailing": "newly failing", "noLongerRun": "no longer run (unsupported now)",
-              "errorGrew": f"error grown more than {args.factor:g}x (passing) or a worse class (failing)",
-              "newlyPassing": "newly passing",
-              "errorShrank": f"error shrunk more than {args.factor:g}x (passing) or a better class (failing)",
-              "added": "tests added", "removed": "tests removed"}
-    for k, label in labels.items():
-        rows = d[k]
-        print(f"  {label}: {len(rows)}")
-        for row in rows[:args.show]:
-            if "before" in row:
-                print(f"    {row['case']} {row['law']} [{row['dtype']}]: " + " -> ".join(
-                    f"{e['status']} {e['ratio']}" + (f" ({e['severity']})" if e.get("severity") else "")
-                    for e in (row["before"], row["after"])))
-            else:
-                print(f"    {row['case']} {row['law']} [{row['dtype']}]")
-    if d["specChanged"]:
-        print("  vectors changed since the record (spec or oracle): " + ", ".join(d["specChanged"]))
-    print(f"{d['regressions']} regressions")
-    write_json(args.json, d)
-    return EXIT_VIOLATION if d["regressions"] else EXIT_OK
-
-
 def cmd_laws(args) -> int:
     from cgconform.properties import all_laws
 
@@ -583,17 +316,17 @@ def cmd_bench(args) -> int:
         from . import bench
         import scipy  # noqa: F401
     except ImportError as e:
-        _err(f"cgconform bench: scipy is needed as the reference: {e}")
+        err(f"cgconform bench: scipy is needed as the reference: {e}")
         return EXIT_USAGE
     if args.regimes:  # accuracy, not speed: impl against scipy where scipy was found ahead
         rows = bench.regimes(n=args.regimes, backends=("numpy",) if args.no_jax else ("numpy", "jax", "torch"),
-                             progress=lambda r: _err(f"  {r['id']}: done"))
+                             progress=lambda r: err(f"  {r['id']}: done"))
         print(bench.regimes_markdown(rows))
         write_json(args.json, rows)
         return EXIT_OK
     backends = ("numpy",) if args.no_jax else ("numpy", "jax")
     rows = bench.run(n=args.n, repeats=args.repeats, backends=backends,
-                     progress=lambda r: _err(f"  {r['label']}: " + ", ".join(
+                     progress=lambda r: err(f"  {r['label']}: " + ", ".join(
                          f"{k} {v:.2f}x" for k, v in r["ratios"].items()) + " of scipy"))
     print(bench.markdown(rows))
     write_json(args.json, rows)
@@ -730,35 +463,16 @@ def parser() -> argparse.ArgumentParser:
     return p
 
 
-_STDOUT = sys.stdout  # where `--json -` writes (the text goes to standard error meanwhile)
-
-
-def write_json(dest: str | None, data) -> None:
-    """The results as JSON to the file ``dest``, or to standard output when it is '-'."""
-    if dest is None:
-        return
-    text = json.dumps(data, indent=1)
-    if dest == "-":
-        _STDOUT.write(text + "\n")
-        _STDOUT.flush()
-    else:
-        Path(dest).write_text(text)
-
-
 def main(argv=None) -> int:
     from .inputs import InputFileError
 
-    global _STDOUT
     args = parser().parse_args(argv)
-    _STDOUT = sys.stdout
     try:
-        if getattr(args, "json", None) == "-":  # standard output is the JSON's alone
-            with contextlib.redirect_stdout(sys.stderr):
-                return args.fn(args)
-        return args.fn(args)
+        with json_alone_on_stdout(getattr(args, "json", None)):  # `--json -`: standard output is the JSON's
+            return args.fn(args)
     except InputFileError as e:  # a malformed or missing input file: its message names it, where, and why
         cmd = " ".join(x for x in (args.command, getattr(args, "vcmd", None), getattr(args, "spec_command", None)) if x)
-        _err(f"cgconform {cmd}: {e}")
+        err(f"cgconform {cmd}: {e}")
         return EXIT_USAGE
     except KeyboardInterrupt:
         return EXIT_USAGE

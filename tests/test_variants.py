@@ -161,7 +161,7 @@ def test_pytransform3d_registers_its_batched_api():
 
 def test_targets_lists_the_variants():
     pytest.importorskip("pytransform3d.batch_rotations")
-    r = cg("targets", "--json")
+    r = cg("targets", "--json", "-")
     assert r.returncode == 0, r.stderr
     rows = {x["name"]: x for x in json.loads(r.stdout)}
     assert "batch" in rows["pytransform3d"]["variants"]
