@@ -246,12 +246,11 @@ def judge(formula, test, got, dtype_name, flush: bool = False) -> float | None:
 def _rotation_rule(have: list, test: dict):
     """RULES["traceTolerance"] on a 3x3 answer (flat): its ratio, or Violation."""
     from cgconform.properties.law import Measured, Violation
+    from cgconform.spec.crmath import det_sign
 
     R = [[Fraction(have[3 * i + j]) for j in range(3)] for i in range(3)]
-    det = (R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) - R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0])
-           + R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]))
-    if det <= 0:
-        raise Violation(f"det = {float(det):.3g}: not a rotation", math.inf, severity="wrong answer")
+    if det_sign([have[0:3], have[3:6], have[6:9]]) <= 0:
+        raise Violation("det(got) <= 0 (its sign, exactly): not a rotation", math.inf, severity="wrong answer")
     e = abs(R[0][0] + R[1][1] + R[2][2] - Fraction(unnum(test["trace"])))
     tol = Fraction(test["traceTolerance"])
     r = _ratio(e, tol)

@@ -58,20 +58,40 @@ def _stage(module: str) -> str:
     return module.split(".")[1]
 
 
-def test_the_stages_depend_one_way():
+def _upward(graph: dict[str, set]) -> list[str]:
+    """Imports of a later stage by an earlier one (spec importing impl, properties importing crosscheck)."""
     wrong = []
-    for n, deps in _graph().items():
+    for n, deps in graph.items():
         if _stage(n) not in STAGES:
             continue
         allowed = STAGES[: STAGES.index(_stage(n)) + 1]
         wrong += [f"{n} imports {d}" for d in sorted(deps) if _stage(d) in STAGES and _stage(d) not in allowed]
+    return wrong
+
+
+def _of_tests(imports: list[tuple[str, int]]) -> list[str]:
+    return [f"{line}: {m}" for m, line in imports if m == "tests" or m.startswith("tests.")]
+
+
+def test_the_stages_depend_one_way():
+    wrong = _upward(_graph())
     assert not wrong, "\n".join(wrong)
 
 
 def test_nothing_shipped_imports_the_tests():
-    found = [f"{p.relative_to(ROOT)}:{line} imports {m}" for n, p in _modules().items()
-             for m, line in _imported(n, p) if m == "tests" or m.startswith("tests.")]
+    found = [f"{p.relative_to(ROOT)}:{hit}" for n, p in _modules().items() for hit in _of_tests(_imported(n, p))]
     assert not found, "\n".join(found)
+
+
+def test_the_direction_and_tests_checks_can_fail(tmp_path):
+    """An earlier stage importing a later one is found, the other way is not; an import of the tests
+    (plain or from a submodule) is found, one of a module merely named like them is not."""
+    g = {"cgconform.spec.a": {"cgconform.impl.b"}, "cgconform.crosscheck.c": {"cgconform.spec.a"},
+         "cgconform.impl.b": set()}
+    assert _upward(g) == ["cgconform.spec.a imports cgconform.impl.b"]
+    probe = tmp_path / "probe.py"
+    probe.write_text("import tests\nfrom tests.planted import x\nimport testsuite\n")
+    assert _of_tests(_imported("cgconform.spec.probe", probe)) == ["1: tests", "2: tests.planted"]
 
 
 def _cycles(graph: dict[str, set]) -> list[list[str]]:

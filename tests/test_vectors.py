@@ -540,8 +540,11 @@ def test_the_known_lint_list_is_strict(monkeypatch):
     assert errors and not known
 
 
-def _mirror(E):
-    return [E[1], E[0], E[2]]
+def _standard(name):
+    """One of the lint's standard wrong answers of a matrix output (crosscheck.lint), by its name."""
+    from cgconform.crosscheck import lint as L
+
+    return lambda E: dict(L.standard_wrong_answers(get("rotation.align"), E))[name]
 
 
 def _loose_axis_tests(dtype, wrong):
@@ -563,8 +566,9 @@ def _loose_axis_tests(dtype, wrong):
     return out
 
 
-@pytest.mark.parametrize("dtype,name,wrong", [("float64", "mirror", _mirror), ("float32", "identity",
-                                                                             lambda E: np.eye(3).tolist())])
+@pytest.mark.parametrize("dtype,name,wrong", [
+    ("float64", "mirror", _standard("mirror (rows 0 and 1 swapped, det -1)")),
+    ("float32", "identity", _standard("identity"))])
 def test_a_rotation_whose_axis_rounding_may_turn_keeps_its_angle_and_det(dtype, name, wrong):
     """The lint's last two findings (issue 14): near antiparallel the componentwise tolerance of
     rotation.align admits the mirrored half-turn (float64) and the identity (float32); the rule
