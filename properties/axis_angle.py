@@ -33,6 +33,7 @@ from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import answer_set, component_bounds, oracle_of
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
                        flat, in_domain, nan_law, rejects_law, spec_bounds)
+from .compose import commutes, round_trip
 from .law import Measured, OutOfDomain, Violation, dtype_of, law
 from .quaternions import bad_axis_cases, not_rotations, not_unit_quaternions, rotation_matrices, tm_perturbation
 from .quaternions import unit_quaternions as _unit_quaternions
@@ -253,23 +254,13 @@ def _matches_axes(target, c):
      "ways), within both bounds, from_axis_angle's bound propagated through R(q), and the exact gap of the two "
      "formulas at an axis unit only to within rounding")
 def _matches_quaternion(target, c):
-    dt = dtype_of(c)
-    axis, angle = c["axis"], c["angle"]
-    af, tf = exact_of(axis), exact_of(angle)
-    _need("axis_angle.to_matrix", dt, axis=af, angle=tf)
-    R, B = _tm(target, dt, axis, angle)
-    q = _call(target, "quat.from_axis_angle", axis=axis, angle=angle)
-    _finite(q)
-    bq = spec_bounds("quat.from_axis_angle", target, dt, axis=af, angle=tf)
-    qf = exact_of(q)
-    if not get("quat.to_matrix").domain_for(dt)(q=qf):
-        raise OutOfDomain("from_axis_angle's q is not unit to working precision")
-    Rq = _call(target, "quat.to_matrix", q=q)
-    Bq = _grid(spec_bounds("quat.to_matrix", target, dt, q=qf))
+    R, (q, Rq) = commutes(target, c, "axis_angle.to_matrix", "quat.from_axis_angle", "quat.to_matrix",
+                          judge_last=True)
+    af, tf = R.given["axis"], R.given["angle"]
     gap = mabs([[as_mp(x) - as_mp(y) for x, y in zip(r1, r2)] for r1, r2 in
                 zip(SQ.to_matrix(SQ.from_axis_angle(af, tf)), S.to_matrix(af, tf))])
-    bound = madd(madd(B, Bq), madd(tm_perturbation(qf, bq), gap))
-    return _compare(exact_of(R), exact_of(Rq), bound, "Rodrigues vs quat.to_matrix(quat.from_axis_angle)")
+    bound = madd(madd(R.rows, Rq.rows), madd(tm_perturbation(q.exact, q.bound), gap))
+    return _compare(R.exact, Rq.exact, bound, "Rodrigues vs quat.to_matrix(quat.from_axis_angle)")
 
 
 @law("orthonormal", "axis_angle.to_matrix", _tm_cases,
@@ -429,24 +420,13 @@ def _through_quaternion(target, c, direct, via, candidates, canonical):
     ``candidates(ex)`` its members, OutOfDomain where the law does not judge). The second's bound is
     via's at the computed q plus direct's (from_matrix's quaternion error carried as in the spec's
     derivation)."""
-    dt = dtype_of(c)
-    ex = exact_inputs(get(direct), c)
-    _need(direct, dt, **ex)
-    a = _call(target, direct, **c)
-    q = _call(target, "quat.from_matrix", **c)
-    _finite(a, q)
-    qf = exact_of(q)
-    if not get(via).domain_for(dt)(q=qf):
-        raise OutOfDomain("from_matrix's q is not unit to working precision")
-    b = _call(target, via, q=q)
-    _finite(b)
-    cands = candidates(ex)
-    B = spec_bounds(direct, target, dt, **ex)
-    B2 = [x + y for x, y in zip(B, spec_bounds(via, target, dt, q=qf))]
-    canonical(exact_of(a), B)
-    canonical(exact_of(b), B2)
-    w1 = _best(exact_of(a), cands, B, f"{direct} vs exact")
-    w2 = _best(exact_of(b), cands, B2, f"{via}(quat.from_matrix) vs exact")
+    a, (_, b) = commutes(target, c, direct, "quat.from_matrix", via)
+    cands = candidates(a.given)
+    B2 = [x + y for x, y in zip(a.bound, b.bound)]
+    canonical(a.exact, a.bound)
+    canonical(b.exact, B2)
+    w1 = _best(a.exact, cands, a.bound, f"{direct} vs exact")
+    w2 = _best(b.exact, cands, B2, f"{via}(quat.from_matrix) vs exact")
     return max(w1, w2)
 
 
@@ -484,22 +464,13 @@ def _rv_matches_quat(target, c):
      "sqrt 2 |from_matrix's bound|_2 (the exponential map is 1-Lipschitz in the geodesic angle, and |dR|_F <= "
      "sqrt 2 angle), and the exact gap between R and its polar factor")
 def _fm_round_trip(target, c):
-    dt = dtype_of(c)
-    ex = exact_inputs(get("rotvec.from_matrix"), c)
-    _need("rotvec.from_matrix", dt, **ex)
-    r = _call(target, "rotvec.from_matrix", **c)
-    _finite(r)
-    rf = exact_of(r)
-    _need("rotvec.to_matrix", dt, r=rf)
-    R2 = _call(target, "rotvec.to_matrix", r=r)
-    _finite(R2)
-    Bt = _grid(spec_bounds("rotvec.to_matrix", target, dt, r=rf))
-    Bf = spec_bounds("rotvec.from_matrix", target, dt, **ex)
-    Qp = SQ.polar_factor(ex["R"])
-    gap = mabs([[to_mp(x) - y for x, y in zip(r1, r2)] for r1, r2 in zip(ex["R"], Qp)])
-    lip = MP.sqrt(2) * _norm2(Bf)
+    r, R2 = round_trip(target, c, "rotvec.from_matrix", "rotvec.to_matrix")
+    R = r.given["R"]
+    gap = mabs([[to_mp(x) - y for x, y in zip(r1, r2)] for r1, r2 in zip(R, SQ.polar_factor(R))])
+    lip = MP.sqrt(2) * _norm2(r.bound)
+    Bt = R2.rows
     bound = [[as_mp(Bt[i][j]) + lip + gap[i][j] for j in range(3)] for i in range(3)]
-    return _compare(exact_of(R2), ex["R"], bound, "to_matrix(from_matrix(R)) vs R")
+    return _compare(R2.exact, R, bound, "to_matrix(from_matrix(R)) vs R")
 
 
 # --- rotvec.to_matrix, rotvec.to_quat -----------------------------------------------------------
@@ -527,25 +498,12 @@ examples_law("rotvec.to_quat")
      "bound propagated through R(q), and the exact gap of the two formulas (200-bit rounding only: q(r) is "
      "exactly unit)", fixed=_rv_fixed)
 def _rv_diagram(target, c):
-    dt = dtype_of(c)
-    r = c["r"]
-    rf = exact_of(r)
-    _need("rotvec.to_matrix", dt, r=rf)
-    _need("rotvec.to_quat", dt, r=rf)
-    R = _call(target, "rotvec.to_matrix", r=r)
-    q = _call(target, "rotvec.to_quat", r=r)
-    _finite(R, q)
-    qf = exact_of(q)
-    if not get("quat.to_matrix").domain_for(dt)(q=qf):
-        raise OutOfDomain("to_quat's q is not unit to working precision")
-    Rq = _call(target, "quat.to_matrix", q=q)
-    B = _grid(spec_bounds("rotvec.to_matrix", target, dt, r=rf))
-    Bq = _grid(spec_bounds("quat.to_matrix", target, dt, q=qf))
-    bq = spec_bounds("rotvec.to_quat", target, dt, r=rf)
+    R, (q, Rq) = commutes(target, c, "rotvec.to_matrix", "rotvec.to_quat", "quat.to_matrix", judge_last=True)
+    rf = R.given["r"]
     gap = mabs([[as_mp(x) - as_mp(y) for x, y in zip(r1, r2)] for r1, r2 in
                 zip(SQ.to_matrix(S.rv_to_quat(rf)), S.rv_to_matrix(rf))])
-    bound = madd(madd(B, Bq), madd(tm_perturbation(qf, bq), gap))
-    return _compare(exact_of(R), exact_of(Rq), bound, "rotvec.to_matrix vs quat.to_matrix(rotvec.to_quat)")
+    bound = madd(madd(R.rows, Rq.rows), madd(tm_perturbation(q.exact, q.bound), gap))
+    return _compare(R.exact, Rq.exact, bound, "rotvec.to_matrix vs quat.to_matrix(rotvec.to_quat)")
 
 
 def _ball_cases(dtype):
@@ -566,26 +524,15 @@ def _log_factor(theta):
      "to_matrix's bound)", fixed=lambda dtype: [c for c in _rv_fixed(dtype)
                                                 if cr.norm(c["r"].astype(np.float64)) <= PI])
 def _rv_round_trip(target, c):
-    dt = dtype_of(c)
-    r = c["r"]
-    rf = exact_of(r)
-    _need("rotvec.to_matrix", dt, r=rf)
-    R = _call(target, "rotvec.to_matrix", r=r)
-    _finite(R)
-    Rf = exact_of(R)
-    if not get("rotvec.from_matrix").domain_for(dt)(R=Rf):
-        raise OutOfDomain("to_matrix(r) is not orthonormal to working precision")
-    back = _call(target, "rotvec.from_matrix", R=R)
-    _finite(back)
-    B = spec_bounds("rotvec.to_matrix", target, dt, r=rf)
-    Bf = spec_bounds("rotvec.from_matrix", target, dt, R=Rf)
-    ang = 2 * MP.asin(min(MP.mpf(1), 2 * _norm2(B) / (2 * MP.sqrt(2))))
+    R, back = round_trip(target, c, "rotvec.to_matrix", "rotvec.from_matrix")
+    rf = R.given["r"]
+    ang = 2 * MP.asin(min(MP.mpf(1), 2 * _norm2(R.bound) / (2 * MP.sqrt(2))))
     theta = _norm2(rf)
     stretch = _log_factor(min(theta + ang, MP.pi))
-    bound = [as_mp(b) + stretch * ang for b in Bf]
+    bound = [as_mp(b) + stretch * ang for b in back.bound]
     axis = [to_mp(x) / theta for x in rf] if theta != 0 else [MP.mpf(0)] * 3
-    _canonical_rv(exact_of(back), bound)
-    return _best(exact_of(back), _rv_candidates(rf, theta, axis), bound, "from_matrix(to_matrix(r)) vs r")
+    _canonical_rv(back.exact, bound)
+    return _best(back.exact, _rv_candidates(rf, theta, axis), bound, "from_matrix(to_matrix(r)) vs r")
 
 
 def _q_stretch(theta):
@@ -599,25 +546,14 @@ def _q_stretch(theta):
      "the computed q plus 2 (1 + theta/sin(theta/2)) |to_quat's bound|_2 (r's stretch under a perturbation of "
      "q)", fixed=lambda dtype: [c for c in _rv_fixed(dtype) if cr.norm(c["r"].astype(np.float64)) <= PI])
 def _tq_round_trip(target, c):
-    dt = dtype_of(c)
-    r = c["r"]
-    rf = exact_of(r)
-    _need("rotvec.to_quat", dt, r=rf)
-    q = _call(target, "rotvec.to_quat", r=r)
-    _finite(q)
-    qf = exact_of(q)
-    if not get("rotvec.from_quat").domain_for(dt)(q=qf):
-        raise OutOfDomain("to_quat(r) is not unit to working precision")
-    back = _call(target, "rotvec.from_quat", q=q)
-    _finite(back)
-    bq = spec_bounds("rotvec.to_quat", target, dt, r=rf)
-    bf = spec_bounds("rotvec.from_quat", target, dt, q=qf)
+    q, back = round_trip(target, c, "rotvec.to_quat", "rotvec.from_quat")
+    rf = q.given["r"]
     theta = _norm2(rf)
-    beta = _norm2(bq) + abs(SQ.qnorm(qf) - 1)
-    bound = [as_mp(b) + _q_stretch(min(theta + 4 * beta, MP.pi)) * beta for b in bf]
+    beta = _norm2(q.bound) + abs(SQ.qnorm(q.exact) - 1)
+    bound = [as_mp(b) + _q_stretch(min(theta + 4 * beta, MP.pi)) * beta for b in back.bound]
     axis = [to_mp(x) / theta for x in rf] if theta != 0 else [MP.mpf(0)] * 3
-    _canonical_rv(exact_of(back), bound)
-    return _best(exact_of(back), _rv_candidates(rf, theta, axis), bound, "from_quat(to_quat(r)) vs r")
+    _canonical_rv(back.exact, bound)
+    return _best(back.exact, _rv_candidates(rf, theta, axis), bound, "from_quat(to_quat(r)) vs r")
 
 
 # --- rotvec.from_quat, quat.to_axis_angle ---------------------------------------------------------
@@ -714,21 +650,11 @@ def _fq_sign(target, c):
      "quat -> rotvec -> quat gives q back up to sign: to_quat's bound at the computed r, |from_quat's "
      "bound|_2 / 2 (|dq/dr| <= 1/2) and | |q| - 1 | (the exact answer is q / |q|)", fixed=_uq_fixed)
 def _fq_round_trip(target, c):
-    dt = dtype_of(c)
-    q = c["q"]
-    qf = exact_of(q)
-    _need("rotvec.from_quat", dt, q=qf)
-    r = _call(target, "rotvec.from_quat", q=q)
-    _finite(r)
-    rf = exact_of(r)
-    _need("rotvec.to_quat", dt, r=rf)
-    back = _call(target, "rotvec.to_quat", r=r)
-    _finite(back)
-    bt = spec_bounds("rotvec.to_quat", target, dt, r=rf)
-    bf = spec_bounds("rotvec.from_quat", target, dt, q=qf)
-    extra = _norm2(bf) / 2 + abs(SQ.qnorm(qf) - 1)
-    bound = [as_mp(b) + extra for b in bt]
-    return _best(exact_of(back), [qf, [-x for x in qf]], bound, "to_quat(from_quat(q)) vs +-q")
+    r, back = round_trip(target, c, "rotvec.from_quat", "rotvec.to_quat")
+    qf = r.given["q"]
+    extra = _norm2(r.bound) / 2 + abs(SQ.qnorm(qf) - 1)
+    bound = [as_mp(b) + extra for b in back.bound]
+    return _best(back.exact, [qf, [-x for x in qf]], bound, "to_quat(from_quat(q)) vs +-q")
 
 
 @law("inverts_from_axis_angle", ("quat.to_axis_angle", "quat.from_axis_angle"), _tm_cases,

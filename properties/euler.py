@@ -33,6 +33,7 @@ from .accuracy import answer_set
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, component_bounds, exact_inputs, exact_of,
                        examples_law, flat, flushes, nan_law, rejects_law, spec_bounds)
 from .accuracy import finite_or_out_of_domain as _finite
+from .compose import commutes, round_trip, step
 from .law import OutOfDomain, Violation, dtype_of, law
 from .quaternions import not_rotations, not_unit_quaternions, rotation_matrices, tm_perturbation, unit_quaternions
 from .strategies import cast
@@ -55,16 +56,13 @@ def _wrap(d):
 
 
 def _matrix(target, dt, angles, seq):
-    M = _call(target, "euler.to_matrix", angles=angles, seq=seq)
-    _finite(M)
-    B = _grid(spec_bounds("euler.to_matrix", target, dt, angles=exact_of(angles), seq=seq))
-    return M, B
+    M = step(target, "euler.to_matrix", dt, angles=angles, seq=seq)
+    return M.got, M.rows
 
 
 def _quat(target, dt, angles, seq):
-    q = _call(target, "euler.to_quat", angles=angles, seq=seq)
-    _finite(q)
-    return q, spec_bounds("euler.to_quat", target, dt, angles=exact_of(angles), seq=seq)
+    q = step(target, "euler.to_quat", dt, angles=angles, seq=seq)
+    return q.got, q.bound
 
 
 def _ranges(angles, seq, dt):
@@ -406,17 +404,9 @@ def _tq_reversal(target, c):
      "quat.to_matrix's at the computed q, and to_quat's bound propagated through R(q) (the oracles agree "
      "exactly: R(q(angles)) is the product of the three rotations)", fixed=_fixed_triples)
 def _matches_matrix(target, c):
-    dt = dtype_of(c)
-    a, seq = c["angles"], c["seq"]
-    q, bq = _quat(target, dt, a, seq)
-    qf = exact_of(q)
-    if not get("quat.to_matrix").domain_for(dt)(q=qf):
-        raise OutOfDomain("to_quat's answer is not unit to working precision")
-    Rq = _call(target, "quat.to_matrix", q=q)
-    Bq = _grid(spec_bounds("quat.to_matrix", target, dt, q=qf))
-    M, B = _matrix(target, dt, a, seq)
-    bound = madd(madd(Bq, tm_perturbation(qf, bq)), B)
-    return _compare(exact_of(Rq), exact_of(M), bound, "quat.to_matrix(to_quat(a)) vs to_matrix(a)")
+    M, (q, Rq) = commutes(target, c, "euler.to_matrix", "euler.to_quat", "quat.to_matrix", judge_last=True)
+    bound = madd(madd(Rq.rows, tm_perturbation(q.exact, q.bound)), M.rows)
+    return _compare(Rq.exact, M.exact, bound, "quat.to_matrix(to_quat(a)) vs to_matrix(a)")
 
 
 @law("from_matrix_commutes", ("euler.to_quat", "quat.from_matrix", "euler.to_matrix"), triples,
@@ -424,19 +414,10 @@ def _matches_matrix(target, c):
      "|to_quat's bound|_2 + |E|_F (1 + |E|_F) / (2 sqrt 2), E to_matrix's bound (the polar factor of a matrix "
      "within E of a rotation is within |E|_F of it)", fixed=_fixed_triples)
 def _from_matrix_commutes(target, c):
-    dt = dtype_of(c)
-    a, seq = c["angles"], c["seq"]
-    M, B = _matrix(target, dt, a, seq)
-    Mf = exact_of(M)
-    if not get("quat.from_matrix").domain_for(dt)(R=Mf):
-        raise OutOfDomain("to_matrix's answer is not orthonormal to working precision")
-    q1 = _call(target, "quat.from_matrix", R=M)
-    _finite(q1)
-    b1 = spec_bounds("quat.from_matrix", target, dt, R=Mf)
-    q2, b2 = _quat(target, dt, a, seq)
-    eF = _fro(B)
-    bound = _fro(b1) + _fro(b2) + eF * (1 + eF) / (2 * MP.sqrt(2))
-    f1, f2 = exact_of(q1), exact_of(q2)
+    q2, (M, q1) = commutes(target, c, "euler.to_quat", "euler.to_matrix", "quat.from_matrix")
+    eF = _fro(M.bound)
+    bound = _fro(q1.bound) + _fro(q2.bound) + eF * (1 + eF) / (2 * MP.sqrt(2))
+    f1, f2 = q1.exact, q2.exact
     dist = min(_fro([as_mp(x) - as_mp(y) for x, y in zip(f1, f2)]), _fro([as_mp(x) + as_mp(y) for x, y in zip(f1, f2)]))
     return check_errors([dist], [bound], "quat.from_matrix(to_matrix(a)) vs +-to_quat(a)")
 
@@ -562,17 +543,9 @@ def _fm_ranges(target, c):
      "the computed matrix is within a turn |E|_F of R(a), and the angles' sensitivity to a turn is at most 1 "
      "for the middle angle and 2 (1 + 1/s) for the outer ones); canonical ranges always")
 def _fm_round_trip(target, c):
-    dt = dtype_of(c)
-    a, seq = c["angles"], c["seq"]
-    M, B = _matrix(target, dt, a, seq)
-    Mf = exact_of(M)
-    f = get("euler.from_matrix")
-    if not f.domain_for(dt)(R=Mf, seq=seq):
-        raise OutOfDomain("to_matrix's answer is not orthonormal to working precision")
-    back = _call(target, "euler.from_matrix", R=M, seq=seq)
-    _finite(back)
-    _ranges(back, seq, dt)
-    return _angles_back(back, a, seq, component_bounds(f, {"R": Mf, "seq": seq}, dt, flushes(target)), _fro(B), dt)
+    M, back = round_trip(target, c, "euler.to_matrix", "euler.from_matrix")
+    _ranges(back.got, c["seq"], M.dtype)
+    return _angles_back(back.got, c["angles"], c["seq"], back.unranged_bound, _fro(M.bound), M.dtype)
 
 
 def _angles_back(back, a, seq, bfm, rho, dt):
@@ -592,18 +565,11 @@ def _angles_back(back, a, seq, bfm, rho, dt):
      "to_matrix(from_matrix(R)) = R as rotations, everywhere, at and near the lock included: |M - Q|_F within "
      "to_matrix's |bound|_F + 2 sqrt 2 sin(GEO_C u / 2) (Q the polar factor of R)", fixed=_fixed_rotations)
 def _fm_rebuilds(target, c):
-    dt = dtype_of(c)
-    f = get("euler.from_matrix")
-    ex = exact_inputs(f, c)
-    if not f.domain_for(dt)(**ex):
-        raise OutOfDomain("not a rotation to working precision")
-    A = _call(target, "euler.from_matrix", **c)
-    _finite(A)
-    M, B = _matrix(target, dt, A, c["seq"])
-    Q = polar_factor(ex["R"])
-    u = MP.mpf(unit_roundoff(dt))
-    bound = _fro(B) + 2 * MP.sqrt(2) * MP.sin(S.GEO_C * u / 2)
-    return check_errors([_fro(_msub(exact_of(M), Q))], [bound], f"{c['seq']}: to_matrix(from_matrix(R)) vs R")
+    A, M = round_trip(target, c, "euler.from_matrix", "euler.to_matrix", whole=False)
+    Q = polar_factor(A.given["R"])
+    u = MP.mpf(unit_roundoff(A.dtype))
+    bound = _fro(M.bound) + 2 * MP.sqrt(2) * MP.sin(S.GEO_C * u / 2)
+    return check_errors([_fro(_msub(M.exact, Q))], [bound], f"{c['seq']}: to_matrix(from_matrix(R)) vs R")
 
 
 # --- euler.from_quat -----------------------------------------------------------------------------------
@@ -677,18 +643,9 @@ def _qnorm(q):
      "rho = 4 |to_quat's bound|_2 (a turn by phi moves a unit q by 2 sin(phi / 4); normalising at most "
      "doubles the perturbation)")
 def _fq_round_trip(target, c):
-    dt = dtype_of(c)
-    a, seq = c["angles"], c["seq"]
-    q, bq = _quat(target, dt, a, seq)
-    qf = exact_of(q)
-    f = get("euler.from_quat")
-    if not f.domain_for(dt)(q=qf, seq=seq):
-        raise OutOfDomain("to_quat's answer is not unit to working precision")
-    back = _call(target, "euler.from_quat", q=q, seq=seq)
-    _finite(back)
-    _ranges(back, seq, dt)
-    return _angles_back(back, a, seq, component_bounds(f, {"q": qf, "seq": seq}, dt, flushes(target)),
-                        4 * _fro(bq), dt)
+    q, back = round_trip(target, c, "euler.to_quat", "euler.from_quat")
+    _ranges(back.got, c["seq"], q.dtype)
+    return _angles_back(back.got, c["angles"], c["seq"], back.unranged_bound, 4 * _fro(q.bound), q.dtype)
 
 
 @law("rebuilds", ("euler.from_quat", "euler.to_quat"), quats,
@@ -696,20 +653,14 @@ def _fq_round_trip(target, c):
      "|to_quat's bound|_2 + 2 sin(GEO_C u / 4) (a turn by phi moves a unit quaternion by 2 sin(phi / 4))",
      fixed=_fixed_quats)
 def _fq_rebuilds(target, c):
-    dt = dtype_of(c)
-    f = get("euler.from_quat")
-    ex = exact_inputs(f, c)
-    if not f.domain_for(dt)(**ex):
-        raise OutOfDomain("q is not unit to working precision")
-    A = _call(target, "euler.from_quat", **c)
-    _finite(A)
-    q2, b2 = _quat(target, dt, A, c["seq"])
-    n = _qnorm(ex["q"])
-    qn = [as_mp(x) / n for x in ex["q"]]
-    f2 = exact_of(q2)
+    A, q2 = round_trip(target, c, "euler.from_quat", "euler.to_quat", whole=False)
+    n = _qnorm(A.given["q"])
+    qn = [as_mp(x) / n for x in A.given["q"]]
+    f2 = q2.exact
     dist = min(_fro([as_mp(x) - y for x, y in zip(f2, qn)]), _fro([as_mp(x) + y for x, y in zip(f2, qn)]))
-    u = MP.mpf(unit_roundoff(dt))
-    return check_errors([dist], [_fro(b2) + 2 * MP.sin(S.GEO_C * u / 4)], f"{c['seq']}: to_quat(from_quat(q)) vs +-q")
+    u = MP.mpf(unit_roundoff(A.dtype))
+    return check_errors([dist], [_fro(q2.bound) + 2 * MP.sin(S.GEO_C * u / 4)],
+                        f"{c['seq']}: to_quat(from_quat(q)) vs +-q")
 
 
 @law("matches_from_matrix", ("euler.from_quat", "euler.from_matrix", "quat.to_matrix"), quats,
@@ -718,26 +669,13 @@ def _fq_rebuilds(target, c):
      "answer's polar factor and the rotation of q / |q| (at most its |bound|_F plus the exact |R(q) - R(q / "
      "|q|)|_F of the formula at a q unit only to within rounding)", fixed=_fixed_quats)
 def _fq_matches(target, c):
-    dt = dtype_of(c)
-    f = get("euler.from_quat")
-    ex = exact_inputs(f, c)
-    if not f.domain_for(dt)(**ex):
-        raise OutOfDomain("q is not unit to working precision")
     seq = c["seq"]
-    A1 = _call(target, "euler.from_quat", **c)
-    _finite(A1)
-    M = _call(target, "quat.to_matrix", q=c["q"])
-    _finite(M)
-    Mf = exact_of(M)
-    if not get("euler.from_matrix").domain_for(dt)(R=Mf, seq=seq):
-        raise OutOfDomain("quat.to_matrix's answer is not orthonormal to working precision")
-    Bm = spec_bounds("quat.to_matrix", target, dt, q=ex["q"])
-    A2 = _call(target, "euler.from_matrix", R=M, seq=seq)
-    _finite(A2)
-    gap = _fro(_msub(SQ.to_matrix(ex["q"]), S.quat_rotation(ex["q"])))
-    u = MP.mpf(unit_roundoff(dt))
-    R1, R2 = S.to_matrix(exact_of(A1), seq), S.to_matrix(exact_of(A2), seq)
-    bound = 2 * S.GEO_C * u + _fro(Bm) + gap
+    A1, (M, A2) = commutes(target, c, "euler.from_quat", "quat.to_matrix", "euler.from_matrix", whole=False)
+    qf = A1.given["q"]
+    gap = _fro(_msub(SQ.to_matrix(qf), S.quat_rotation(qf)))
+    u = MP.mpf(unit_roundoff(A1.dtype))
+    R1, R2 = S.to_matrix(A1.exact, seq), S.to_matrix(A2.exact, seq)
+    bound = 2 * S.GEO_C * u + _fro(M.bound) + gap
     return check_errors([_geodesic(R1, R2)], [bound], f"{seq}: from_quat(q) vs from_matrix(quat.to_matrix(q))")
 
 

@@ -29,6 +29,7 @@ from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import answer_set
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, exact_inputs, exact_of, examples_law,
                        flat, flushes, in_domain, measure, nan_law, rejects_law, spec_bounds)
+from .compose import round_trip
 from .law import OutOfDomain, Violation, dtype_of, law
 from .strategies import cast, floats, nonzero_vectors, unit_vectors, vectors
 from .transforms import angles, mabs, madd, positive_angles, product_error, rotations3
@@ -560,24 +561,15 @@ def _fm_special(target, c):
      "and the rotation of q / |q| (a matrix within E of a rotation has a polar factor whose quaternion is "
      "that close: |U - U'|_F <= |E|_F, and a turn by alpha moves q by 2 sin(alpha / 4))")
 def _round_trip(target, c):
-    dt = dtype_of(c)
-    q = c["q"]
-    qf = exact_of(q)
-    _need("quat.to_matrix", dt, q=qf)
-    R, B = _matrix(target, dt, q)
-    Rf = exact_of(R)
-    if not get("quat.from_matrix").domain_for(dt)(R=Rf):
-        raise OutOfDomain("to_matrix(q) is not orthonormal to working precision")
-    back = _call(target, "quat.from_matrix", R=R)
-    _finite(back)
-    b = spec_bounds("quat.from_matrix", target, dt, R=Rf)
+    R, back = round_trip(target, c, "quat.to_matrix", "quat.from_matrix")
+    qf = R.given["q"]
     nq = S.qnorm(qf)
     qn = [to_mp(x) / nq for x in qf]
     gap = mabs([[to_mp(a) - b_ for a, b_ in zip(r1, r2)] for r1, r2 in zip(S.to_matrix(qf), S.to_matrix(qn))])
-    E = madd(B, gap)
+    E = madd(R.rows, gap)
     eF = _norm2(flat(E))
-    bound = _norm2(b) + eF * (1 + eF) / (2 * MP.sqrt(2)) + abs(nq - 1)
-    bf = exact_of(back)
+    bound = _norm2(back.bound) + eF * (1 + eF) / (2 * MP.sqrt(2)) + abs(nq - 1)
+    bf = back.exact
     dist = min(_norm2([to_mp(x) - to_mp(y) for x, y in zip(bf, qf)]),
                _norm2([to_mp(x) + to_mp(y) for x, y in zip(bf, qf)]))
     return check_errors([dist], [bound], "from_matrix(to_matrix(q)) vs +-q")

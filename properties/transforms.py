@@ -26,6 +26,7 @@ from .accuracy import call as _call  # shared helpers
 from .accuracy import finite_or_out_of_domain as _finite
 from .accuracy import (accuracy_law, as_mp, check_errors, exact_of, examples_law, flat,
                        flushes, nan_law, rejects_law, spec_bounds)
+from .compose import step
 from .law import OutOfDomain, Violation, dtype_of, law
 from .strategies import case, cast, exp_range, floats, full_mantissas, parameters, scalars, vectors
 
@@ -296,18 +297,13 @@ rejects_law("homog.from_cartesian", lambda dtype: case(p=V(dtype), w=st.sampled_
      "to_cartesian(from_cartesian(p, w)) = p, within from_cartesian's bound divided by |w| plus "
      "to_cartesian's bound")
 def _round_trip(target, c):
-    dt = dtype_of(c)
-    pf, wf = exact_of(c["p"]), to_fraction(c["w"])
-    B1 = spec_bounds("homog.from_cartesian", target, dt, p=pf, w=wf)
-    P = _call(target, "homog.from_cartesian", **c)
-    _finite(P)
-    Pf = exact_of(P)
-    if Pf[3] != wf:
-        raise Violation(f"W = {P[3]} is not w = {c['w']}")
-    B2 = spec_bounds("homog.to_cartesian", target, dt, P=Pf)
-    got = _call(target, "homog.to_cartesian", P=P)
-    bound = [b1 / abs(as_mp(wf)) + b2 for b1, b2 in zip(B1[:3], B2)]
-    return _compare(exact_of(got), pf, bound, "to_cartesian(from_cartesian(p, w)) vs p")
+    P = step(target, "homog.from_cartesian", **c)
+    pf, wf = P.given["p"], P.given["w"]
+    if P.exact[3] != wf:
+        raise Violation(f"W = {P.got[3]} is not w = {c['w']}")
+    got = step(target, "homog.to_cartesian", judged=True, P=P.got)
+    bound = [b1 / abs(as_mp(wf)) + b2 for b1, b2 in zip(P.bound[:3], got.bound)]
+    return _compare(got.exact, pf, bound, "to_cartesian(from_cartesian(p, w)) vs p")
 
 
 # --- apply and compose ----------------------------------------------------------------------------
