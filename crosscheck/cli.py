@@ -34,6 +34,19 @@ def _wrap(text: str, indent: str = "    ") -> str:
     return textwrap.fill(text, width=100, initial_indent=indent, subsequent_indent=indent)
 
 
+def _law_files(laws) -> list[str]:
+    """Where the laws' checks are written, as paths in the repository (properties/rotvec.py, ...)."""
+    import inspect
+
+    files = []
+    for law_ in laws:
+        module = inspect.getmodule(law_.check)
+        name = module.__name__.removeprefix("cgconform.").replace(".", "/") + ".py" if module else "?"
+        if name not in files:
+            files.append(name)
+    return files
+
+
 def cmd_spec_show(args) -> int:
     from cgconform.impl import IMPLS
     from cgconform.properties import all_laws
@@ -78,7 +91,9 @@ def cmd_spec_show(args) -> int:
     where = getattr(impl, "__module__", None) or (impl[0].__module__ if isinstance(impl, tuple) else "?")
     out += ["", f"  impl: {where}.{getattr(impl, '__name__', 'Point/Vector')}" if impl else "  impl: none",
             "  laws:"]
-    out += [f"    {l.name:50} {l.doc}" for l in all_laws() if f.id in l.ids]
+    laws = [l for l in all_laws() if f.id in l.ids]
+    out += [f"    {l.name:50} {l.doc}" for l in laws]
+    out.append(f"  the laws' code: {', '.join(_law_files(laws))}")
     print("\n".join(out))
     return EXIT_OK
 

@@ -8,8 +8,9 @@ from .target import BACKENDS, DTYPES, ImplTarget, OverrideTarget, Target  # noqa
 # The chapter modules register their laws on import (law.law); they import properties.law, never
 # this package, so loading them here makes no import cycle.
 def all_laws() -> list[Law]:
-    from . import (affine, axis_angle, conversions, euclid, euler, interpolation, planes, projections,  # noqa: F401
-                   quaternions, transforms)  # registration on import
+    from . import (affine, axis_angle, bezier, conversions, directions, euclid, euler, euler_from,  # noqa: F401
+                   instancing, interpolation, inverses, lines, planes, polygons, projections, quaternions,
+                   rotations, rotvec, spherical_bezier, transforms, views)  # registration on import
     from . import policies  # noqa: F401  (after the chapters: it reads their answer sets)
     from . import gradients
 

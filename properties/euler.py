@@ -1,15 +1,14 @@
-"""Laws of chapter 6: fixed angles and Euler angles, each for all 24 conventions.
+"""Laws of chapter 6: fixed angles and Euler angles, each for all 24 conventions: angles -> rotation
+(euler.to_matrix, euler.to_quat), and the helpers, strategies and shared accuracy check of rotation ->
+angles, whose laws (euler.from_matrix, euler.from_quat) are properties.euler_from's.
 
 Angles -> rotation: the oracle (accuracy), chapter 4's elementary rotations multiplied in the
 product's order (elementary_product), the seed's reversal (intrinsic s (a, b, c) = extrinsic
 reversed(s) (c, b, a)), gimbal lock as a rank condition, the seed's interpolation example, and the
 commuting diagrams with chapter 8 (to_quat then quat.to_matrix = to_matrix; quat.from_matrix of
-to_matrix = +-to_quat). Rotation -> angles: the canonical ranges, the rebuilt rotation (geodesic
-angle, computed stably) everywhere, the angles themselves away from the lock (with the condition
-1 + 1/s), the lock convention at exact locks (third angle 0, the first carrying the turn), and the
-round trips both ways, for matrices and quaternions. The rotation and quaternion strategies draw
-inputs at the lock, 2^-k and k u (k up to 2 ANGLE_BAND) from it, also with the lock measure carrying
-rounding noise ~u, where a target's lock threshold and its reading near the lock show.
+to_matrix = +-to_quat). The rotation strategies draw inputs at the lock, 2^-k and k u (k up to
+2 ANGLE_BAND) from it, also with the lock measure carrying rounding noise ~u, where a target's lock
+threshold and its reading near the lock show.
 
 Bounds are composed from the spec's bounds of what a law composes, products of the target's float
 outputs are formed exactly, and no tolerance is set by hand."""
@@ -23,19 +22,17 @@ from hypothesis import strategies as st
 from cgconform.spec import crmath as cr
 from cgconform.spec import euler as S
 from cgconform.spec import get
-from cgconform.spec import quaternions as SQ
 from cgconform.spec.exact import MP, to_fraction, unit_roundoff
 from cgconform.spec.quaternions import polar_factor
 
 from .accuracy import call as _call, grid as _grid, compare as _compare  # shared helpers
 from .accuracy import geodesic as _geodesic, norm_mp as _fro
-from .accuracy import answer_set
 from .accuracy import (accuracy_law, as_mp, call_in_domain, check_errors, component_bounds, exact_inputs, exact_of,
                        examples_law, flat, flushes, nan_law, rejects_law, spec_bounds)
 from .accuracy import finite_or_out_of_domain as _finite
-from .compose import commutes, round_trip, step
+from .compose import commutes, step
 from .law import OutOfDomain, Violation, dtype_of, law
-from .quaternions import not_rotations, not_unit_quaternions, rotation_matrices, tm_perturbation, unit_quaternions
+from .quaternions import rotation_matrices, tm_perturbation
 from .strategies import cast
 from .transforms import angles, madd, product_error
 
@@ -46,11 +43,11 @@ TWO_PI = 2 * MP.pi
 
 # --- helpers ------------------------------------------------------------------------------------
 
-def _msub(A, B):
+def msub(A, B):
     return [[as_mp(a) - as_mp(b) for a, b in zip(ra, rb)] for ra, rb in zip(A, B)]
 
 
-def _wrap(d):
+def wrap(d):
     """d modulo 2 pi, into [-pi, pi]."""
     return d - TWO_PI * MP.nint(d / TWO_PI)
 
@@ -65,7 +62,7 @@ def _quat(target, dt, angles, seq):
     return q.got, q.bound
 
 
-def _ranges(angles, seq, dt):
+def ranges(angles, seq, dt):
     bad = S.canonical(np.asarray(angles).tolist(), seq, dt)
     if bad:
         raise Violation(f"{seq}: {np.asarray(angles).tolist()}: {bad}")
@@ -79,7 +76,7 @@ def lock_measure_angles(angles, seq):
 
 
 
-def _np_matrix(angles, seq, lock=None):
+def np_matrix(angles, seq, lock=None):
     """float64 to_matrix by numpy, for building inputs (the laws never trust it). With ``lock`` (0 or 1)
     the middle factor is the exact lock rotation (a signed permutation: R_j(+-pi/2), I or R_j(pi)) times
     R_j(angles[1]): exactly locked for angles[1] = 0, and |sin| of it from the lock otherwise."""
@@ -111,7 +108,7 @@ def _noisy(dtype, M, t):
     lock measure too, independent absolute noise ~u, as a computed matrix has (the lock measure's noise
     that LOCK_TOL and GEO_C must cover)."""
     M = cast(dtype, M)
-    G = cast(dtype, _np_matrix([t, 2 * t, -t], "XYZ"))
+    G = cast(dtype, np_matrix([t, 2 * t, -t], "XYZ"))
     return cr.ieee_matmul(cr.ieee_matmul(M, G), G.T)
 
 
@@ -121,7 +118,7 @@ def seqs():
     return st.sampled_from(SEQS)
 
 
-def _lock_middles(seq):
+def lock_middles(seq):
     return [float(x) for x in S.lock_angles(seq)]
 
 
@@ -131,7 +128,7 @@ def triples(dtype):
     and 2^-k off it)."""
     def build(seq, a, b, c, lock, k, sign, where):
         if where == 1:
-            b = _lock_middles(seq)[lock] + sign * (2.0 ** -k if k < 60 else 0.0)
+            b = lock_middles(seq)[lock] + sign * (2.0 ** -k if k < 60 else 0.0)
         return {"angles": cast(dtype, [a, b, c]), "seq": seq}
 
     return st.builds(build, seqs(), angles(dtype), angles(dtype), angles(dtype), st.integers(0, 1),
@@ -180,11 +177,11 @@ def rotations(dtype):
     from its lock (float64, rounded to the dtype)."""
     def locked(seq, a, c, lock, k, sign, mode, d, t):
         if mode == 0:  # the rounded lock angle
-            M = _np_matrix([a, _lock_middles(seq)[lock], c], seq)
+            M = np_matrix([a, lock_middles(seq)[lock], c], seq)
         elif mode < 4:  # the exact lock times R_j(d): d = 0, +-2^-k, or +-k u (k up to 2 ANGLE_BAND)
-            M = _np_matrix([a, (0.0, sign * 2.0 ** -k, d)[mode - 1], c], seq, lock)
+            M = np_matrix([a, (0.0, sign * 2.0 ** -k, d)[mode - 1], c], seq, lock)
         else:  # the same k u or 2^-k, formed as (M G) G^T: the lock measure carries noise ~u
-            M = _noisy(dtype, _np_matrix([a, d if mode == 4 else sign * 2.0 ** -k, c], seq, lock), t)
+            M = _noisy(dtype, np_matrix([a, d if mode == 4 else sign * 2.0 ** -k, c], seq, lock), t)
         return {"R": cast(dtype, M), "seq": seq}
 
     outer = st.floats(-math.pi, math.pi)
@@ -195,7 +192,7 @@ def rotations(dtype):
     return st.one_of(general, at_lock)
 
 
-def _fixed_rotations(dtype):
+def fixed_rotations(dtype):
     """Every convention: the identity, the half-turns about x, y, z and (1, 1, 0)/sqrt 2, a generic
     rotation, and the exact lock matrices of the sequence (both lock angles)."""
     h = np.sqrt(0.5)
@@ -203,8 +200,8 @@ def _fixed_rotations(dtype):
             2 * np.outer([h, h, 0], [h, h, 0]) - np.eye(3)]
     out = []
     for seq in SEQS:
-        ms = mats + [_np_matrix([0.3, 0.7, -1.1], seq)]
-        ms += [_np_matrix([0.4, b, -0.9], seq) for b in _lock_middles(seq)]
+        ms = mats + [np_matrix([0.3, 0.7, -1.1], seq)]
+        ms += [np_matrix([0.4, b, -0.9], seq) for b in lock_middles(seq)]
         out += [{"R": cast(dtype, M), "seq": seq} for M in ms]
     return out
 
@@ -214,7 +211,7 @@ def _fixed_triples(dtype):
     radians), then in every convention a generic triple, both locks, and near-lock and half-turn triples."""
     out = [{"angles": cast(dtype, [float(x) for x in S.degrees(10, 45, 90)]), "seq": "xyz"}]
     for seq in SEQS:
-        lk = _lock_middles(seq)
+        lk = lock_middles(seq)
         for t in ([0.3, 0.7, -1.1], [0.4, lk[0], -0.9], [-2.5, lk[1], 3.0], [1.0, lk[0] - 1e-5, 0.5],
                   [math.pi, 0.0, math.pi]):
             out.append({"angles": cast(dtype, t), "seq": seq})
@@ -233,14 +230,14 @@ examples_law("euler.to_matrix")
 BAD_SEQS = ["XyZ", "xYz", "xxy", "XXY", "yzz", "ZZX", "xy", "xyzx", "", "abc", "x-y-z", "ZXZ ", "XYZW"]
 
 
-def _bad_seq_cases(key, value):
+def bad_seq_cases(key, value):
     def strategy(dtype):
         return st.sampled_from(BAD_SEQS).map(lambda s: {key: value(dtype), "seq": s})
 
     return strategy
 
 
-rejects_law("euler.to_matrix", _bad_seq_cases("angles", lambda dt: cast(dt, [0.1, 0.2, 0.3])), "seq", S.SEQ_RULE)
+rejects_law("euler.to_matrix", bad_seq_cases("angles", lambda dt: cast(dt, [0.1, 0.2, 0.3])), "seq", S.SEQ_RULE)
 
 
 @law("elementary_product", ("euler.to_matrix", "rotation.x", "rotation.y", "rotation.z"), triples,
@@ -289,7 +286,7 @@ def _reversal(target, c):
 
 def _lock_cases(dtype):
     def build(seq, a, c, t, lock):
-        return {"angles": cast(dtype, [a, _lock_middles(seq)[lock], c]), "seq": seq, "t": cast(dtype, t),
+        return {"angles": cast(dtype, [a, lock_middles(seq)[lock], c]), "seq": seq, "t": cast(dtype, t),
                 "lock": lock}
 
     f = st.floats(-3.0, 3.0)
@@ -297,7 +294,7 @@ def _lock_cases(dtype):
 
 
 def _lock_fixed(dtype):
-    return [{"angles": cast(dtype, [0.4, _lock_middles(s)[lock], -0.9]), "seq": s, "t": cast(dtype, 0.5),
+    return [{"angles": cast(dtype, [0.4, lock_middles(s)[lock], -0.9]), "seq": s, "t": cast(dtype, 0.5),
              "lock": lock} for s in SEQS for lock in (0, 1)]
 
 
@@ -320,7 +317,7 @@ def _gimbal_lock(target, c):
         M0, B0 = _matrix(target, dt, base, seq)
         M1, B1 = _matrix(target, dt, moved, seq)
         O0, O1 = S.to_matrix(exact_of(base), seq), S.to_matrix(exact_of(moved), seq)
-        gap = _msub(O1, O0)
+        gap = msub(O1, O0)
         if away == 0.0:  # the oracle's own rank 2: only the rounding of a + t, c - sigma t and of b remain
             bf, mf = exact_of(base), exact_of(moved)
             da = abs(mf[0] - bf[0] - to_fraction(c["t"]))
@@ -328,7 +325,7 @@ def _gimbal_lock(target, c):
             g = max(abs(x) for x in flat(gap))
             if g > 2 * (da + dc) + 4 * abs(t) * lock_measure_angles(base, seq) + MP.mpf(2) ** -150:  # 200-bit oracle
                 raise AssertionError(f"the oracle is not locked at {base.tolist()} ({seq}): {float(g)}")
-        worst = max(worst, _compare(_msub(exact_of(M1), exact_of(M0)), gap, madd(B0, B1),
+        worst = max(worst, _compare(msub(exact_of(M1), exact_of(M0)), gap, madd(B0, B1),
                                     f"{seq}: to_matrix(a + t, b, c - {sigma} t) - to_matrix(a, b, c), b "
                                     f"{'at' if away == 0 else '0.5 from'} the lock"))
     return worst
@@ -383,7 +380,7 @@ accuracy_law("euler.to_quat", triples, fixed=_fixed_triples,
                  "within the spec's bound; first fixed triples in each of the 24 conventions")
 nan_law("euler.to_quat", triples)
 examples_law("euler.to_quat")
-rejects_law("euler.to_quat", _bad_seq_cases("angles", lambda dt: cast(dt, [0.1, 0.2, 0.3])), "seq", S.SEQ_RULE)
+rejects_law("euler.to_quat", bad_seq_cases("angles", lambda dt: cast(dt, [0.1, 0.2, 0.3])), "seq", S.SEQ_RULE)
 
 
 @law("reversal", "euler.to_quat", lambda dtype: triples(dtype).map(lambda c: dict(c, seq=c["seq"].upper())),
@@ -424,7 +421,7 @@ def _from_matrix_commutes(target, c):
 
 # --- rotation -> angles: the shared accuracy check ---------------------------------------------------
 
-def _set_check(target, fid, c, exact_rotation, lock_measure):
+def set_check(target, fid, c, exact_rotation, lock_measure):
     """Canonical ranges; the rebuilt rotation within GEO_C u (geodesic) everywhere; the middle angle
     within its bound everywhere; the outer angles (mod 2 pi) within theirs where the exact lock measure
     exceeds ANGLE_BAND u. Returns the worst ratio."""
@@ -444,24 +441,24 @@ def _set_check(target, fid, c, exact_rotation, lock_measure):
                            exact_rotation(ex), S.GEO_C * u, lock_measure(ex) > S.ANGLE_BAND * u)
 
 
-def _polar(ex):
+def polar(ex):
     return polar_factor(ex["R"])
 
 
-def _fm_lock(ex):
+def fm_lock(ex):
     return S.lock_measure_matrix(ex["R"], ex["seq"])
 
 
-def _fq_rotation(ex):
+def fq_rotation(ex):
     return S.quat_rotation(ex["q"])
 
 
-def _fq_lock(ex):
+def fq_lock(ex):
     return S.lock_measure_quat(ex["q"], ex["seq"])
 
 
-def _set_answers(fid, exact_rotation, lock_measure):
-    """The vectors' form of _set_check: the oracle's angles; the exact rotation rounded to float64 with
+def set_answers(fid, exact_rotation, lock_measure):
+    """The vectors' form of set_check: the oracle's angles; the exact rotation rounded to float64 with
     GEO_C u plus that rounding (|Q - fl(Q)|_F bounds its geodesic share) as its tolerance; and whether
     the outer angles are judged (lock measure above ANGLE_BAND u)."""
     def answers(ex, dtype):
@@ -484,7 +481,7 @@ def euler_set_judge(got, seq, dtype, want, tol, rotation, rotation_tol, outer_ju
     files' euler-set tests (the same, rounded): canonical ranges, the rebuilt rotation within
     rotation_tol of ``rotation`` (geodesic), the middle angle within tol[1], the outer ones (mod 2 pi)
     within theirs where outer_judged. The worst ratio; Violation above 1."""
-    _ranges(got, seq, dtype)
+    ranges(got, seq, dtype)
     rebuilt = S.to_matrix(exact_of(got), seq)
     Q = [[to_fraction(x) for x in row] for row in rotation]
     worst = check_errors([_geodesic(rebuilt, Q)], [as_mp(rotation_tol)], f"{seq}: the rebuilt rotation of {got}",
@@ -493,7 +490,7 @@ def euler_set_judge(got, seq, dtype, want, tol, rotation, rotation_tol, outer_ju
     w = [as_mp(to_fraction(x)) for x in want]
     worst = max(worst, check_errors([abs(g[1] - w[1])], [as_mp(tol[1])], f"{seq}: the middle angle"))
     if outer_judged:
-        worst = max(worst, check_errors([abs(_wrap(g[n] - w[n])) for n in (0, 2)], [as_mp(tol[0]), as_mp(tol[2])],
+        worst = max(worst, check_errors([abs(wrap(g[n] - w[n])) for n in (0, 2)], [as_mp(tol[0]), as_mp(tol[2])],
                                         f"{seq}: the outer angles {got} vs {[float(x) for x in w]}"))
     return worst
 
@@ -502,266 +499,3 @@ SET_DOC = ("in the canonical ranges; the rebuilt rotation (exact, from the answe
            "one in the geodesic angle (2 asin(|A - B|_F / (2 sqrt 2))) everywhere, the lock included; the "
            "middle angle within its bound everywhere, and the outer angles (modulo 2 pi) within theirs (kappa "
            "1 + 1/s) where the exact lock measure s exceeds ANGLE_BAND u")
-
-
-# --- euler.from_matrix --------------------------------------------------------------------------------
-
-@law("accuracy", "euler.from_matrix", rotations,
-     "agrees with the exact oracle (the angles of R's orthogonal polar factor): " + SET_DOC
-     + "; first the identity, half-turns, a generic and the lock matrices in each of the 24 conventions",
-     fixed=_fixed_rotations)
-def _fm_accuracy(target, c):
-    return _set_check(target, "euler.from_matrix", c, _polar, _fm_lock)
-
-
-answer_set("euler.from_matrix")(_set_answers("euler.from_matrix", _polar, _fm_lock))
-nan_law("euler.from_matrix", rotations)
-rejects_law("euler.from_matrix", lambda dtype: st.builds(lambda R, s: {"R": R, "seq": s},
-                                                         st.sampled_from(not_rotations(dtype)), seqs()),
-            "R", SQ.ROTATION_RULE)
-rejects_law("euler.from_matrix", _bad_seq_cases("R", lambda dt: cast(dt, np.eye(3))), "seq", S.SEQ_RULE,
-            name="rejects_seq")
-
-
-@law("canonical_ranges", "euler.from_matrix", rotations,
-     "every answer lies in the canonical ranges (Tait-Bryan middle in [-pi/2, pi/2], proper middle in [0, pi], "
-     "outer angles in (-pi, pi]; the bounds rounded to the dtype), at the lock, for R = I and for every "
-     "180-degree rotation, in each of the 24 conventions", fixed=_fixed_rotations)
-def _fm_ranges(target, c):
-    f = get("euler.from_matrix")
-    dt = dtype_of(c)
-    if not f.domain_for(dt)(**exact_inputs(f, c)):
-        raise OutOfDomain("not a rotation to working precision")
-    got = _call(target, "euler.from_matrix", **c)
-    _ranges(got, c["seq"], dt)
-
-
-@law("round_trip", ("euler.from_matrix", "euler.to_matrix"), canonical_triples,
-     "from_matrix(to_matrix(a)) = a for a inside the canonical ranges, away from the lock: the middle angle "
-     "within from_matrix's bound + |E|_F, the outer ones (mod 2 pi, where the lock measure s exceeds "
-     "ANGLE_BAND u) within from_matrix's bound + 2 (1 + 1/s) |E|_F (E to_matrix's bound: the polar factor of "
-     "the computed matrix is within a turn |E|_F of R(a), and the angles' sensitivity to a turn is at most 1 "
-     "for the middle angle and 2 (1 + 1/s) for the outer ones); canonical ranges always")
-def _fm_round_trip(target, c):
-    M, back = round_trip(target, c, "euler.to_matrix", "euler.from_matrix")
-    _ranges(back.got, c["seq"], M.dtype)
-    return _angles_back(back.got, c["angles"], c["seq"], back.unranged_bound, _fro(M.bound), M.dtype)
-
-
-def _angles_back(back, a, seq, bfm, rho, dt):
-    u = MP.mpf(unit_roundoff(dt))
-    g = [as_mp(to_fraction(x)) for x in back]
-    w = [as_mp(to_fraction(x)) for x in a]
-    worst = check_errors([abs(g[1] - w[1])], [bfm[1] + rho], f"{seq}: the middle angle back")
-    s = lock_measure_angles(a, seq)
-    if s > S.ANGLE_BAND * u:
-        k = 2 * (1 + 1 / s) * rho
-        worst = max(worst, check_errors([abs(_wrap(g[n] - w[n])) for n in (0, 2)], [bfm[0] + k, bfm[2] + k],
-                                        f"{seq}: the outer angles back {back.tolist()} vs {a.tolist()}"))
-    return worst
-
-
-@law("rebuilds", ("euler.from_matrix", "euler.to_matrix"), rotations,
-     "to_matrix(from_matrix(R)) = R as rotations, everywhere, at and near the lock included: |M - Q|_F within "
-     "to_matrix's |bound|_F + 2 sqrt 2 sin(GEO_C u / 2) (Q the polar factor of R)", fixed=_fixed_rotations)
-def _fm_rebuilds(target, c):
-    A, M = round_trip(target, c, "euler.from_matrix", "euler.to_matrix", whole=False)
-    Q = polar_factor(A.given["R"])
-    u = MP.mpf(unit_roundoff(A.dtype))
-    bound = _fro(M.bound) + 2 * MP.sqrt(2) * MP.sin(S.GEO_C * u / 2)
-    return check_errors([_fro(_msub(M.exact, Q))], [bound], f"{c['seq']}: to_matrix(from_matrix(R)) vs R")
-
-
-# --- euler.from_quat -----------------------------------------------------------------------------------
-
-def quats(dtype):
-    """(seq, q): chapter 8's unit quaternions (the special rotations, w near 0, angles near 0, pi, 2pi, near
-    axes) and the drawn sequence's own at, near and away from its lock (float64, rounded)."""
-    def locked(seq, a, c, lock, k, sign, mode, d, neg):
-        # the rounded lock angle, 2^-k from it, or k u from it (k up to 2 ANGLE_BAND)
-        b = _lock_middles(seq)[lock] + (0.0, sign * 2.0 ** -k, d)[mode]
-        q = _np_quat([a, b, c], seq)
-        return {"q": cast(dtype, -q if neg else q), "seq": seq}
-
-    outer = st.floats(-math.pi, math.pi)
-    at_lock = st.builds(locked, seqs(), outer, outer, st.integers(0, 1), st.integers(1, 52),
-                        st.sampled_from([1.0, -1.0]), st.sampled_from([0, 1, 2, 2, 2]), near_lock_offsets(dtype),
-                        st.booleans())
-    general = st.builds(lambda seq, q: {"q": q, "seq": seq}, seqs(), unit_quaternions(dtype))
-    return st.one_of(general, at_lock)
-
-
-def _np_quat(angles, seq):
-    def qm(p, q):
-        w1, v1, w2, v2 = p[0], p[1:], q[0], q[1:]
-        return np.concatenate([[w1 * w2 - cr.dot(v1, v2)], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
-
-    f = list(zip(seq.lower(), angles))
-    if seq.islower():
-        f = f[::-1]
-    out = np.array([1.0, 0, 0, 0])
-    for ax, t in f:
-        q = np.zeros(4)
-        q[0], q[1 + "xyz".index(ax)] = cr.cos(t / 2), cr.sin(t / 2)
-        out = qm(out, q)
-    return cr.unit(out)
-
-
-def _fixed_quats(dtype):
-    out = []
-    for seq in SEQS:
-        qs = [[1.0, 0, 0, 0], [0, 1.0, 0, 0], [0, 0, 1.0, 0], [0, 0, 0, -1.0], [0.5, 0.5, 0.5, 0.5],
-              _np_quat([0.3, 0.7, -1.1], seq)] + [_np_quat([0.4, b, -0.9], seq) for b in _lock_middles(seq)]
-        out += [{"q": cast(dtype, q), "seq": seq} for q in qs]
-    return out
-
-
-@law("accuracy", "euler.from_quat", quats,
-     "agrees with the exact oracle (the angles of the rotation of q / |q|): " + SET_DOC
-     + "; first the special rotations, a generic and the lock quaternions in each of the 24 conventions",
-     fixed=_fixed_quats)
-def _fq_accuracy(target, c):
-    return _set_check(target, "euler.from_quat", c, _fq_rotation, _fq_lock)
-
-
-answer_set("euler.from_quat")(_set_answers("euler.from_quat", _fq_rotation, _fq_lock))
-nan_law("euler.from_quat", quats)
-rejects_law("euler.from_quat", lambda dtype: st.builds(lambda q, s: {"q": q, "seq": s},
-                                                       st.sampled_from(not_unit_quaternions(dtype)), seqs()),
-            "q", SQ.unit_rule("q"))
-rejects_law("euler.from_quat", _bad_seq_cases("q", lambda dt: cast(dt, [1.0, 0, 0, 0])), "seq", S.SEQ_RULE,
-            name="rejects_seq")
-
-
-def _qnorm(q):
-    return _fro(q)
-
-
-@law("round_trip", ("euler.from_quat", "euler.to_quat"), canonical_triples,
-     "from_quat(to_quat(a)) = a inside the canonical ranges away from the lock: as euler.from_matrix:"
-     "round_trip with the turn between the rotation of q / |q| (q the computed quaternion) and R(a) at most "
-     "rho = 4 |to_quat's bound|_2 (a turn by phi moves a unit q by 2 sin(phi / 4); normalising at most "
-     "doubles the perturbation)")
-def _fq_round_trip(target, c):
-    q, back = round_trip(target, c, "euler.to_quat", "euler.from_quat")
-    _ranges(back.got, c["seq"], q.dtype)
-    return _angles_back(back.got, c["angles"], c["seq"], back.unranged_bound, 4 * _fro(q.bound), q.dtype)
-
-
-@law("rebuilds", ("euler.from_quat", "euler.to_quat"), quats,
-     "to_quat(from_quat(q)) = +-q / |q| everywhere, the lock included: min |q' -+ q / |q||_2 within "
-     "|to_quat's bound|_2 + 2 sin(GEO_C u / 4) (a turn by phi moves a unit quaternion by 2 sin(phi / 4))",
-     fixed=_fixed_quats)
-def _fq_rebuilds(target, c):
-    A, q2 = round_trip(target, c, "euler.from_quat", "euler.to_quat", whole=False)
-    n = _qnorm(A.given["q"])
-    qn = [as_mp(x) / n for x in A.given["q"]]
-    f2 = q2.exact
-    dist = min(_fro([as_mp(x) - y for x, y in zip(f2, qn)]), _fro([as_mp(x) + y for x, y in zip(f2, qn)]))
-    u = MP.mpf(unit_roundoff(A.dtype))
-    return check_errors([dist], [_fro(q2.bound) + 2 * MP.sin(S.GEO_C * u / 4)],
-                        f"{c['seq']}: to_quat(from_quat(q)) vs +-q")
-
-
-@law("matches_from_matrix", ("euler.from_quat", "euler.from_matrix", "quat.to_matrix"), quats,
-     "from_quat(q) = from_matrix(quat.to_matrix(q)) as rotations (the diagram commutes, at the lock too): the "
-     "two answers' rebuilt rotations within 2 GEO_C u of each other plus the turn between quat.to_matrix's "
-     "answer's polar factor and the rotation of q / |q| (at most its |bound|_F plus the exact |R(q) - R(q / "
-     "|q|)|_F of the formula at a q unit only to within rounding)", fixed=_fixed_quats)
-def _fq_matches(target, c):
-    seq = c["seq"]
-    A1, (M, A2) = commutes(target, c, "euler.from_quat", "quat.to_matrix", "euler.from_matrix", whole=False)
-    qf = A1.given["q"]
-    gap = _fro(_msub(SQ.to_matrix(qf), S.quat_rotation(qf)))
-    u = MP.mpf(unit_roundoff(A1.dtype))
-    R1, R2 = S.to_matrix(A1.exact, seq), S.to_matrix(A2.exact, seq)
-    bound = 2 * S.GEO_C * u + _fro(M.bound) + gap
-    return check_errors([_geodesic(R1, R2)], [bound], f"{seq}: from_quat(q) vs from_matrix(quat.to_matrix(q))")
-
-
-# --- the lock convention -------------------------------------------------------------------------------
-
-def _lock_rotations(dtype):
-    """(seq, R) exactly at the lock: R_i(a) L R_k(c) with L the exact lock rotation (s = 0 in the input and
-    in its polar factor), a away from 0 so that the convention shows."""
-    def build(seq, a, c, lock):
-        return {"R": cast(dtype, _np_matrix([a, 0.0, c], seq, lock)), "seq": seq}
-
-    f = st.one_of(st.floats(0.2, 3.0), st.floats(-3.0, -0.2))
-    return st.builds(build, seqs(), f, f, st.integers(0, 1))
-
-
-def _lock_rotations_fixed(dtype):
-    return [{"R": cast(dtype, _np_matrix([0.4, 0.0, -0.9], s, lock)), "seq": s} for s in SEQS for lock in (0, 1)]
-
-
-def _lock_quat(a, seq, lock):
-    """q of (a, lock, 0) exactly at the lock: the middle half-angle quaternion unnormalised ([1, +-e_j],
-    or [1, 0], [0, e_j]: exact) times q_i(a), one term per component (exact), then scaled by fl(sqrt 1/2)
-    for Tait-Bryan: equal magnitudes stay equal, so the rotation of q / |q| is exactly locked."""
-    i, j, k, intrinsic = S.axes_of(seq)
-    first = np.zeros(4)
-    first[0], first[1 + i] = cr.cos(a / 2), cr.sin(a / 2)
-    mid = np.zeros(4)
-    if S.is_tait_bryan(seq):
-        mid[0], mid[1 + j] = 1.0, (1.0 if lock == 0 else -1.0)
-    else:
-        mid[0 if lock == 0 else 1 + j] = 1.0
-    w1, v1, w2, v2 = (first[0], first[1:], mid[0], mid[1:]) if intrinsic else (mid[0], mid[1:], first[0], first[1:])
-    q = np.concatenate([[w1 * w2 - cr.dot(v1, v2)], w1 * v2 + w2 * v1 + np.cross(v1, v2)])
-    return q * math.sqrt(0.5) if S.is_tait_bryan(seq) else q
-
-
-def _lock_quats(dtype):
-    """(seq, q) exactly at the lock (_lock_quat: s = 0 for the rotation of q / |q|)."""
-    def build(seq, a, lock, neg):
-        q = _lock_quat(a, seq, lock)
-        return {"q": cast(dtype, -q if neg else q), "seq": seq}
-
-    f = st.one_of(st.floats(0.2, 3.0), st.floats(-3.0, -0.2))
-    return st.builds(build, seqs(), f, st.integers(0, 1), st.booleans())
-
-
-def _lock_quats_fixed(dtype):
-    return [{"q": cast(dtype, _lock_quat(0.4, s, lock)), "seq": s} for s in SEQS for lock in (0, 1)]
-
-
-def _lock_check(target, fid, c, exact_rotation, lock_measure):
-    f = get(fid)
-    dt = dtype_of(c)
-    ex = exact_inputs(f, c)
-    if not f.domain_for(dt)(**ex):
-        raise OutOfDomain("outside the formula's domain")
-    u = MP.mpf(unit_roundoff(dt))
-    s = lock_measure(ex)
-    if s > u:
-        raise OutOfDomain(f"lock measure {float(s / u):.3g} u: not at the lock")
-    got = np.asarray(call_in_domain(target, f, c))
-    seq = c["seq"]
-    if not np.all(np.isfinite(got)):
-        raise Violation(f"{seq}: non-finite angles {got.tolist()}", math.inf)
-    _ranges(got, seq, dt)
-    if got[2] != 0:
-        raise Violation(f"{seq}: at the lock the third angle is 0, got {got.tolist()}", math.inf)
-    want = S.angles_of(exact_rotation(ex), seq, lock_below=s)[0]
-    return check_errors([abs(_wrap(as_mp(to_fraction(got[0])) - want[0]))], [S.LOCK_FIRST_C * u],
-                        f"{seq}: the first angle at the lock {got.tolist()} vs {[float(w) for w in want]}")
-
-
-LOCK_DOC = ("the lock convention (spec.euler LOCK_NOTE): at an exact lock (the exact lock measure s <= u, far "
-            "below LOCK_TOL) the third angle is 0 and the first carries the whole turn: within LOCK_FIRST_C u "
-            "(LOCK_FIRST_WHY) of the exact rotation's lock reading (modulo 2 pi); canonical ranges")
-
-
-@law("lock_convention", "euler.from_matrix", _lock_rotations,
-     LOCK_DOC + "; R = R_i(a) L R_k(c), L the exact lock rotation; first a = 0.4, c = -0.9 at both locks of "
-     "each of the 24 conventions", fixed=_lock_rotations_fixed)
-def _fm_lock_convention(target, c):
-    return _lock_check(target, "euler.from_matrix", c, _polar, _fm_lock)
-
-
-@law("lock_convention", "euler.from_quat", _lock_quats,
-     LOCK_DOC + "; q the product of the three half-angle quaternions at the lock angle; first a = 0.4, c = -0.9 "
-     "at both locks of each of the 24 conventions", fixed=_lock_quats_fixed)
-def _fq_lock_convention(target, c):
-    return _lock_check(target, "euler.from_quat", c, _fq_rotation, _fq_lock)

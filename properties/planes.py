@@ -1,13 +1,13 @@
-"""Laws of chapter 3: the parametric plane and the normal form, membership, the explicit line,
-convex polygons, mirroring and reflection, distances from a plane and from a line.
+"""Laws of chapter 3: the parametric plane and the normal form, membership, mirroring and
+reflection, distances from a plane (plane.parametric, plane.residual, plane.contains,
+plane.mirror_about_normal, plane.reflect, plane.point_distance); with the helpers and strategies
+that the chapter's other law modules (lines, polygons) share.
 
 Every bound below is the sum of the spec bounds of what the law composes (``_bound``: the spec's
 c (u scale + eta) per component, at the exact inputs that were actually used), plus the exact
 effect of what the law itself rounds or of a unit vector that is unit only to within rounding
 (eps = |n|^2 - 1, computed exactly). No hand-set tolerances."""
 from __future__ import annotations
-
-import math
 
 import numpy as np
 from hypothesis import strategies as st
@@ -30,7 +30,7 @@ U = unit_vectors
 
 # --- helpers --------------------------------------------------------------------------------
 
-def _mpnorm(xs):
+def mpnorm(xs):
     return MP.sqrt(sum((_mp(x) ** 2 for x in xs), MP.mpf(0)))
 
 
@@ -41,7 +41,7 @@ def _eps(nf):
     return vdot(nf, nf) - 1
 
 
-def _rounding_of_step(B, t, d, dtype):
+def rounding_of_step(B, t, d, dtype):
     """Q = fl(B + fl(t d)), computed here in numpy (gradual underflow). Returns Q and, per
     component, a bound on |Q_i - B_i - t d_i|: u|t d_i| + eta for the product, u(1 + u)|Q_i| for
     the sum (the exact sum is Q_i / (1 + delta))."""
@@ -61,7 +61,7 @@ def _scalar(x, dtype):
 
 # --- strategies -----------------------------------------------------------------------------
 
-def _non_unit(dtype):
+def non_unit(dtype):
     """Vectors clearly not unit: ||n| - 1| >= 64u (impl's check rejects beyond ~12u), zero,
     scaled unit vectors (2, 1/2, 1 +- 2^-j) and generic vectors."""
     p = EX.fmt(dtype)[0]  # 53, 24: -log2 u
@@ -170,7 +170,7 @@ def _plane_cases(dtype, names=("X", "A", "n"), exactly_on=True):
     return st.one_of(*parts).map(rename)
 
 
-def _t(dtype):
+def line_parameters(dtype):
     return st.one_of(parameters(dtype, -4.0, 4.0), scalars(dtype))
 
 
@@ -178,7 +178,7 @@ def _t(dtype):
 
 def _parametric_cases(dtype):
     return st.builds(lambda A, pq, u, v: {"A": A, "P": pq[0], "Q": pq[1], "u": u, "v": v},
-                     V(dtype), pairs(dtype), _t(dtype), _t(dtype))
+                     V(dtype), pairs(dtype), line_parameters(dtype), line_parameters(dtype))
 
 
 accuracy_law("plane.parametric", _parametric_cases)
@@ -224,8 +224,8 @@ def _normal_form(target, c):
     B_n = _bound("euclid.normalize", target, dt, P=_fr(C))
     B_r = _bound("plane.residual", target, dt, X=_fr(R), A=Af, n=_fr(N))[0]
     r = call_in_domain(target, get("plane.residual"), {"X": R, "A": A, "n": N})
-    span = _mpnorm([uf * p + vf * q for p, q in zip(Pf, Qf)])
-    direction = _mpnorm(B_n) + 2 * _mpnorm(B_c) / vnorm(cx)
+    span = mpnorm([uf * p + vf * q for p, q in zip(Pf, Qf)])
+    direction = mpnorm(B_n) + 2 * mpnorm(B_c) / vnorm(cx)
     bound = B_r + sum((abs(_mp(x)) * b for x, b in zip(_fr(N), B_R)), MP.mpf(0)) + span * direction
     return _check(_err(r, [0]), [bound], f"residual of R(u, v) = {np.asarray(R).tolist()}")
 
@@ -234,7 +234,7 @@ def _normal_form(target, c):
 
 accuracy_law("plane.residual", lambda dtype: _plane_cases(dtype, exactly_on=False))
 nan_law("plane.residual", _plane_cases)
-rejects_law("plane.residual", lambda dtype: case(X=V(dtype), A=V(dtype), n=_non_unit(dtype)), "n",
+rejects_law("plane.residual", lambda dtype: case(X=V(dtype), A=V(dtype), n=non_unit(dtype)), "n",
             "must be a unit vector")
 
 
@@ -280,7 +280,7 @@ def _on_plane_rounding(dtype):
 
 accuracy_law("plane.contains", _plane_cases, fixed=_on_plane_rounding)
 nan_law("plane.contains", _plane_cases)
-rejects_law("plane.contains", lambda dtype: case(X=V(dtype), A=V(dtype), n=_non_unit(dtype)), "n",
+rejects_law("plane.contains", lambda dtype: case(X=V(dtype), A=V(dtype), n=non_unit(dtype)), "n",
             "must be a unit vector")
 
 
@@ -293,7 +293,7 @@ def _on_plane_law(target, c):
                         f"n = {c['n'].tolist()}) but is not contained")
 
 
-def _along_normal(dtype, names=("A", "n", "t")):
+def along_normal(dtype, names=("A", "n", "t")):
     a, n, t = names
     lo, hi = exp_range(dtype)
     mag = st.one_of(st.integers(-30, 30), st.integers(lo + 40, hi - 4))
@@ -302,7 +302,7 @@ def _along_normal(dtype, names=("A", "n", "t")):
     return case(**{a: V(dtype), n: U(dtype), t: tt.map(lambda x: cast(dtype, x))})
 
 
-@law("off_plane", "plane.contains", _along_normal,
+@law("off_plane", "plane.contains", along_normal,
      "X = A + t n, |t| beyond twice the tolerance (the oracle decides False), is not contained, "
      "at every scale")
 def _off_plane(target, c):
@@ -319,213 +319,6 @@ def _off_plane(target, c):
         raise Violation(f"X = A + t n with t = {float(t)!r} is reported on the plane")
 
 
-# --- line.explicit --------------------------------------------------------------------------
-
-def _explicit_cases(dtype):
-    P = V(dtype, 2)
-    p = EX.fmt(dtype)[0]  # 53, 24: -log2 u
-
-    def near_vertical(a, k, y, s):
-        x = float(a[0])
-        return a, cast(dtype, [x * (1 + s * 2.0 ** -k) if x != 0 else s * 2.0 ** -k, y])
-
-    cases = st.one_of(
-        st.tuples(P, P),
-        st.builds(near_vertical, P, st.integers(1, p - 1), floats(dtype), st.sampled_from([1.0, -1.0])),
-        st.builds(lambda a, x: (a, cast(dtype, [x, a[1]])), P, floats(dtype)),  # horizontal
-        st.builds(lambda a, y: (a, cast(dtype, [-a[0], y])), P, floats(dtype)),  # |x1| = |x2|
-        st.builds(lambda a, k: (a, cast(dtype, a.astype(np.float64) * 2.0 ** k)), P, st.integers(-20, 20)),  # b = 0
-    )
-    return cases.map(lambda t: {"P1": t[0], "P2": t[1]}).filter(
-        lambda c: np.all(np.isfinite(c["P2"])) and c["P1"][0] != c["P2"][0])
-
-
-accuracy_law("line.explicit", _explicit_cases)
-nan_law("line.explicit", _explicit_cases)
-rejects_law("line.explicit",
-            lambda dtype: st.one_of(
-                st.builds(lambda a, y: {"P1": a, "P2": cast(dtype, [a[0], y])}, V(dtype, 2), floats(dtype)),
-                V(dtype, 2).map(lambda a: {"P1": a, "P2": a.copy()})),  # the same point twice
-            "P2", "must not have the same x as P1 (a vertical line has no slope-intercept form)")
-
-
-@law("passes_through", "line.explicit", _explicit_cases,
-     "both points satisfy y = m x + b: |y_i - (m x_i + b)| <= |x_i| bound_m + bound_b")
-def _passes_through(target, c):
-    dt = dtype_of(c)
-    ex = {"P1": _fr(c["P1"]), "P2": _fr(c["P2"])}
-    bm, bb = _bound("line.explicit", target, dt, **ex)
-    got = call_in_domain(target, get("line.explicit"), c)
-    _finite(got)
-    m, b = _fr(got)
-    errs, bounds = [], []
-    for x, y in (ex["P1"], ex["P2"]):
-        errs.append(abs(_mp(y - (m * x + b))))
-        bounds.append(abs(_mp(x)) * bm + bb)
-    return _check(errs, bounds, f"(m, b) = {np.asarray(got).tolist()}")
-
-
-@law("symmetric", "line.explicit", _explicit_cases,
-     "the line through P1, P2 is the line through P2, P1: (m, b) agree within the sum of both bounds")
-def _explicit_symmetric(target, c):
-    dt = dtype_of(c)
-    ex = {"P1": _fr(c["P1"]), "P2": _fr(c["P2"])}
-    bnd = _bound("line.explicit", target, dt, **ex)
-    f = get("line.explicit")
-    a = call_in_domain(target, f, c)
-    b = call_in_domain(target, f, {"P1": c["P2"], "P2": c["P1"]})
-    _finite(a, b)
-    return _check(_err(a, _fr(b)), [2 * x for x in bnd], f"{np.asarray(a).tolist()} vs {np.asarray(b).tolist()}")
-
-
-# --- polygon.convex -------------------------------------------------------------------------
-
-def _poly_vertices(n, orient, phase, r, cx, cy, k=1):
-    j = np.arange(n)
-    ang = phase + orient * 2 * np.pi * k * j / n
-    return np.stack([cx + r * cr.cos(ang), cy + r * cr.sin(ang)], axis=-1)
-
-
-def _scale_and_center(dtype):
-    lo, hi = exp_range(dtype)
-    e = st.one_of(st.integers(-8, 8), st.integers(lo + 40, hi - 4))
-    return st.tuples(e, floats(dtype, -4.0, 4.0), floats(dtype, -4.0, 4.0))
-
-
-def _finite_poly(V):
-    return np.all(np.isfinite(V)) and get("polygon.convex").domain(_fr(V))
-
-
-def _regular(dtype, k_of=lambda n: st.just(1), ns=tuple(range(3, 13))):
-    def build(n, orient, phase, sc, k):
-        e, a, b = sc
-        r = 2.0 ** e
-        with np.errstate(all="ignore"):
-            return cast(dtype, _poly_vertices(n, orient, phase, r, a * r, b * r, k))
-
-    return st.sampled_from(ns).flatmap(lambda n: st.builds(
-        build, st.just(n), st.sampled_from([1, -1]), st.floats(0, 2 * np.pi), _scale_and_center(dtype), k_of(n))
-    ).filter(_finite_poly)
-
-
-def _collinear_rectangle(dtype):
-    """An axis-aligned rectangle with its edges' midpoints as extra vertices: exactly collinear."""
-    def build(a, b, e, orient, shift):
-        s = 2.0 ** e
-        pts = np.array([[0, 0], [a, 0], [2 * a, 0], [2 * a, b], [2 * a, 2 * b], [a, 2 * b], [0, 2 * b], [0, b]], float)
-        pts = pts[::orient] * s
-        return cast(dtype, np.roll(pts, shift, axis=0))
-
-    return st.builds(build, st.integers(1, 64), st.integers(1, 64), st.integers(-20, 20), st.sampled_from([1, -1]),
-                     st.integers(0, 7)).filter(_finite_poly)
-
-
-def _stars(dtype):
-    def ks(n):
-        return [k for k in range(2, (n + 1) // 2) if math.gcd(n, k) == 1]
-
-    return _regular(dtype, lambda n: st.sampled_from(ks(n)), tuple(n for n in range(5, 13) if ks(n)))
-
-
-def _dents(dtype):
-    def build(n, orient, phase, sc, i, delta):
-        e, a, b = sc
-        r = 2.0 ** e
-        P = _poly_vertices(n, orient, phase, r, a * r, b * r)
-        ang = phase + orient * 2 * np.pi * i / n
-        rho = r * (cr.cos(2 * np.pi / n) - delta)  # inside the chord between its neighbours
-        P[i] = [a * r + rho * cr.cos(ang), b * r + rho * cr.sin(ang)]
-        with np.errstate(all="ignore"):
-            return cast(dtype, P)
-
-    return st.integers(4, 12).flatmap(lambda n: st.builds(
-        build, st.just(n), st.sampled_from([1, -1]), st.floats(0, 2 * np.pi), _scale_and_center(dtype),
-        st.one_of(st.just(0), st.integers(0, n - 1)), st.floats(0.05, 0.9))).filter(_finite_poly)
-
-
-def _pushed_midpoint(dtype):
-    """A regular polygon with an extra vertex at an edge's midpoint, pushed out or in by
-    2^-k of the radius: convex, concave, or within rounding of collinear."""
-    def build(n, phase, i, k, sign):
-        P = _poly_vertices(n, 1, phase, 1.0, 0.0, 0.0)
-        a, b = P[i], P[(i + 1) % n]
-        mid = (a + b) / 2
-        out = cr.unit(mid)
-        Q = np.insert(P, i + 1, mid + sign * 2.0 ** -k * out, axis=0)
-        return cast(dtype, Q)
-
-    return st.builds(build, st.integers(3, 8), st.floats(0, 2 * np.pi), st.integers(0, 2), st.integers(1, 60),
-                     st.sampled_from([1.0, -1.0])).filter(_finite_poly)
-
-
-def _random_polygons(dtype):
-    return st.integers(3, 8).flatmap(lambda n: st.lists(V(dtype, 2), min_size=n, max_size=n)).map(
-        lambda vs: cast(dtype, np.stack(vs))).filter(_finite_poly)
-
-
-def _polygons(dtype):
-    return st.one_of(_random_polygons(dtype), _regular(dtype), _stars(dtype), _dents(dtype),
-                     _pushed_midpoint(dtype), _collinear_rectangle(dtype))
-
-
-def _poly_cases(dtype):
-    return _polygons(dtype).map(lambda V: {"V": V})
-
-
-accuracy_law("polygon.convex", _poly_cases)
-nan_law("polygon.convex", _poly_cases)
-rejects_law("polygon.convex",
-            lambda dtype: st.builds(lambda V, i: {"V": np.insert(V, i % len(V), V[i % len(V)], axis=0)},
-                                    _polygons(dtype), st.integers(0, 11)),
-            "V", "consecutive vertices must be distinct")
-rejects_law("polygon.convex",
-            lambda dtype: st.integers(1, 2).flatmap(lambda n: st.lists(V(dtype, 2), min_size=n, max_size=n)).map(
-                lambda vs: {"V": cast(dtype, np.stack(vs))}),
-            "V", "must have at least 3 vertices", name="rejects_too_few")
-
-
-def _poly_law(name, strategy, want, doc):
-    @law(name, "polygon.convex", lambda dtype: strategy(dtype).map(lambda V: {"V": V}), doc)
-    def check(target, c):
-        oracle = get("polygon.convex").oracle_for(c["V"].dtype)
-        if oracle(_fr(c["V"])) is not want:
-            raise OutOfDomain("the rounded vertices changed the answer (or made it either)")
-        got = bool(np.asarray(call_in_domain(target, get("polygon.convex"), c)))
-        if got is not want:
-            raise Violation(f"{name}: got {got} for V = {c['V'].tolist()}")
-
-    return check
-
-
-_poly_law("regular_convex", lambda dt: st.one_of(_regular(dt), _collinear_rectangle(dt)), True,
-          "regular polygons, either orientation, any size and place, and rectangles with exactly "
-          "collinear extra vertices, are convex")
-_poly_law("star_not_convex", _stars, False,
-          "star polygons {n/k} (the pentagram, ...) turn one way at every vertex but wind k > 1 times: "
-          "not convex")
-_poly_law("dent_not_convex", _dents, False, "a convex polygon with one vertex pushed inside is not convex")
-
-
-@law("relabel_invariant", "polygon.convex",
-     lambda dtype: st.builds(lambda c, j, rev: dict(c, shift=j, reverse=rev), _poly_cases(dtype),
-                             st.integers(0, 11), st.booleans()),
-     "convexity does not depend on which vertex comes first or on the orientation: a cyclic shift "
-     "and a reversal of the vertices give the same answer (where the spec decides one)")
-def _relabel(target, c):
-    V = c["V"]
-    if get("polygon.convex").oracle_for(V.dtype)(_fr(V)) is None:
-        raise OutOfDomain("within rounding: the spec accepts either answer")
-    W = np.roll(V, c["shift"] % len(V), axis=0)
-    if c["reverse"]:
-        W = W[::-1].copy()
-    f = get("polygon.convex")
-    a = bool(np.asarray(call_in_domain(target, f, {"V": V})))
-    b = bool(np.asarray(call_in_domain(target, f, {"V": W})))
-    if a != b:
-        raise Violation(f"convex(V) = {a} but {b} after shifting by {c['shift']}"
-                        f"{' and reversing' if c['reverse'] else ''}; V = {V.tolist()}")
-
-
 # --- mirroring and reflection ---------------------------------------------------------------
 
 def _vn(dtype):
@@ -535,7 +328,7 @@ def _vn(dtype):
 for _fid in ("plane.mirror_about_normal", "plane.reflect"):
     accuracy_law(_fid, _vn)
     nan_law(_fid, _vn)
-    rejects_law(_fid, lambda dtype: case(v=V(dtype), n=_non_unit(dtype)), "n", "must be a unit vector")
+    rejects_law(_fid, lambda dtype: case(v=V(dtype), n=non_unit(dtype)), "n", "must be a unit vector")
 
 
 def _involution(fid):
@@ -575,8 +368,8 @@ def _preserves_length(fid):
         r = call_in_domain(target, get(fid), c)
         _finite(r)
         nv = vnorm(vf)
-        bound = _mpnorm(B1) + 4 * _mp(vdot(nf, vf)) ** 2 * abs(_mp(_eps(nf))) / nv
-        return _check([abs(_mpnorm(_fr(r)) - nv)], [bound], f"|F(v)| = {float(_mpnorm(_fr(r)))!r}, |v| = {float(nv)!r}")
+        bound = mpnorm(B1) + 4 * _mp(vdot(nf, vf)) ** 2 * abs(_mp(_eps(nf))) / nv
+        return _check([abs(mpnorm(_fr(r)) - nv)], [bound], f"|F(v)| = {float(mpnorm(_fr(r)))!r}, |v| = {float(nv)!r}")
 
     return check
 
@@ -637,7 +430,7 @@ def _det_law(fid, sign, name):
             _finite(r)
             cols.append(_fr(r))
             mj = vnorm(f.oracle(v=ef, n=nf))
-            pad *= mj + _mpnorm(_bound(fid, target, dt, v=ef, n=nf))
+            pad *= mj + mpnorm(_bound(fid, target, dt, v=ef, n=nf))
             base *= mj
         q = vdot(nf, nf)
         want = 2 * q - 1 if sign > 0 else 1 - 2 * q
@@ -686,17 +479,17 @@ def _distance_cases(dtype):
 
 accuracy_law("plane.point_distance", lambda dtype: _plane_cases(dtype, ("Q", "B", "n"), exactly_on=False))
 nan_law("plane.point_distance", _distance_cases)
-rejects_law("plane.point_distance", lambda dtype: case(Q=V(dtype), B=V(dtype), n=_non_unit(dtype)), "n",
+rejects_law("plane.point_distance", lambda dtype: case(Q=V(dtype), B=V(dtype), n=non_unit(dtype)), "n",
             "must be a unit vector")
 
 
-@law("signed_across", "plane.point_distance", lambda dtype: _along_normal(dtype, ("B", "n", "t")),
+@law("signed_across", "plane.point_distance", lambda dtype: along_normal(dtype, ("B", "n", "t")),
      "Q = B + t n (rounded) is at signed distance t, on either side: |dist - t| <= the bound + "
      "|t||eps| + sum |n_i| |Q_i - B_i - t n_i| (the rounding of Q, bounded a priori)")
 def _signed_across(target, c):
     B, n, t = c["B"], c["n"], c["t"]
     dt = B.dtype
-    Q, e = _rounding_of_step(B, t, n, dt)
+    Q, e = rounding_of_step(B, t, n, dt)
     skip_if_flushed(target, {"Q": Q})
     nf = _fr(n)
     b = _bound("plane.point_distance", target, dt, Q=_fr(Q), B=_fr(B), n=nf)[0]
@@ -717,58 +510,3 @@ def _equals_residual(target, c):
     r = call_in_domain(target, get("plane.residual"), {"X": c["Q"], "A": c["B"], "n": c["n"]})
     _finite(r)
     return _check(_err(d, [to_fraction(float(r))]), [bd + br], f"dist = {float(d)!r}, residual = {float(r)!r}")
-
-
-# --- line.point_distance --------------------------------------------------------------------
-
-def _line_cases(dtype):
-    def near_line(B, w, t, m, k):
-        with np.errstate(all="ignore"):
-            w64 = w.astype(np.float64)
-            off = np.cross(w64, m.astype(np.float64))
-            Q = cast(dtype, B.astype(np.float64) + float(t) * w64 + 2.0 ** -k * off)
-        return {"Q": Q, "B": B, "w": w}
-
-    near = st.builds(near_line, V(dtype), U(dtype), _t(dtype), V(dtype), st.integers(0, 60)).filter(
-        lambda c: np.all(np.isfinite(c["Q"])))
-    return st.one_of(case(Q=V(dtype), B=V(dtype), w=U(dtype)), near)
-
-
-accuracy_law("line.point_distance", _line_cases)
-nan_law("line.point_distance", _line_cases)
-rejects_law("line.point_distance", lambda dtype: case(Q=V(dtype), B=V(dtype), w=_non_unit(dtype)), "w",
-            "must be a unit vector (the zero vector is no direction)")
-
-
-@law("on_line", "line.point_distance", lambda dtype: _along_normal(dtype, ("B", "w", "t")),
-     "Q = B + t w (rounded) is on the line: its distance is at most |w| |e| + the bound, e the "
-     "a-priori rounding of Q (|w x (t w + e)| = |w x e|)")
-def _on_line(target, c):
-    B, w, t = c["B"], c["w"], c["t"]
-    dt = B.dtype
-    Q, e = _rounding_of_step(B, t, w, dt)
-    skip_if_flushed(target, {"Q": Q})
-    wf = _fr(w)
-    b = _bound("line.point_distance", target, dt, Q=_fr(Q), B=_fr(B), w=wf)[0]
-    d = call_in_domain(target, get("line.point_distance"), {"Q": Q, "B": B, "w": w})
-    return _check(_err(d, [0]), [b + vnorm(wf) * _mpnorm(e)], f"dist(B + t w) = {float(d)!r}")
-
-
-@law("along_line", "line.point_distance",
-     lambda dtype: st.builds(lambda c, t: dict(c, t=t), _line_cases(dtype), _t(dtype)),
-     "moving Q along the line does not change its distance: |d(Q + t w) - d(Q)| <= |w||e| + both "
-     "bounds, e the a-priori rounding of Q + t w")
-def _along_line(target, c):
-    Q, B, w, t = c["Q"], c["B"], c["w"], c["t"]
-    dt = B.dtype
-    Q2, e = _rounding_of_step(Q, t, w, dt)
-    skip_if_flushed(target, {"Q": Q2})
-    wf, Bf = _fr(w), _fr(B)
-    b1 = _bound("line.point_distance", target, dt, Q=_fr(Q), B=Bf, w=wf)[0]
-    b2 = _bound("line.point_distance", target, dt, Q=_fr(Q2), B=Bf, w=wf)[0]
-    f = get("line.point_distance")
-    d1 = call_in_domain(target, f, {"Q": Q, "B": B, "w": w})
-    d2 = call_in_domain(target, f, {"Q": Q2, "B": B, "w": w})
-    _finite(d1)
-    return _check(_err(d2, [to_fraction(float(d1))]), [b1 + b2 + vnorm(wf) * _mpnorm(e)],
-                  f"d(Q) = {float(d1)!r}, d(Q + t w) = {float(d2)!r}")

@@ -593,7 +593,7 @@ GEO_WHY = ("The rebuilt rotation R' = R_i(a') R_j(b') R_k3(c') (exact, from the 
            "left out rho and the lock's own error, 2 s with b from atan2: 32u measured at s = 16u; the profiles "
            "then drew no input within 2^-52 of a lock but the exact ones, so their worst, 22u, hid it.) Near-lock "
            "inputs at the lock +- k u, k = 1 .. 2 ANGLE_BAND, are now drawn by every rotation/quaternion "
-           "strategy of properties/euler.py")
+           "strategy of properties/euler.py and properties/euler_from.py")
 
 
 FROM_NOTES = ("The answer is a set near and at the gimbal lock: the laws compare the rebuilt rotation (geodesic "

@@ -8,6 +8,7 @@ import pytest
 
 import cgconform.impl as I
 from cgconform.properties import euler as PE
+from cgconform.properties import euler_from as PEF
 from cgconform.spec import DomainError
 from cgconform.spec import euler as S
 from cgconform.spec import quaternions as SQ
@@ -135,13 +136,13 @@ def test_lock_is_rank_two_in_the_oracle(seq):
 def test_lock_answer_is_third_angle_zero(seq, dtype):
     """In gimbal lock impl answers with the third angle 0 (as named: for 'xyz' the last angle, the turn about
     the fixed z axis applied last), in the canonical ranges, and the answer rebuilds the rotation."""
-    for b in PE._lock_middles(seq):
-        R = PE._np_matrix([0.4, b, -0.9], seq).astype(dtype)
+    for b in PE.lock_middles(seq):
+        R = PE.np_matrix([0.4, b, -0.9], seq).astype(dtype)
         got = np.asarray(I.euler_from_matrix(R, seq))
         assert got[2] == 0, got
         assert got[1] == np.asarray(b, dtype=dtype), got  # the lock angle itself
         assert not S.canonical(got.tolist(), seq, dtype)
-        back = PE._np_matrix(got.astype(np.float64), seq)
+        back = PE.np_matrix(got.astype(np.float64), seq)
         assert np.abs(back - R).max() < 64 * np.finfo(dtype).eps
 
 
@@ -208,15 +209,15 @@ def test_canonical_at_identity_and_half_turns(seq):
 
 
 def test_fixed_cases_cover_every_convention():
-    for fixed in (PE._fixed_triples, PE._fixed_rotations, PE._fixed_quats, PE._lock_fixed, PE._lock_rotations_fixed,
-                  PE._lock_quats_fixed):
+    for fixed in (PE._fixed_triples, PE.fixed_rotations, PEF._fixed_quats, PE._lock_fixed, PEF._lock_rotations_fixed,
+                  PEF._lock_quats_fixed):
         assert {c["seq"] for c in fixed(np.float64)} == set(S.SEQUENCES)
 
 
 # --- bad input -------------------------------------------------------------------------------------
 
 REFLECTION = np.diag([1.0, 1.0, -1.0])
-ROT = PE._np_matrix([0.3, 0.7, -1.1], "XYZ")
+ROT = PE.np_matrix([0.3, 0.7, -1.1], "XYZ")
 BAD = [
     (I.euler_to_matrix, dict(angles=[0.1, 0.2, 0.3], seq="xyzz"), "seq", "24 sequences"),
     (I.euler_to_matrix, dict(angles=[0.1, 0.2, 0.3], seq="XyZ"), "seq", "never mixed"),
@@ -313,18 +314,18 @@ def _autodiff(backend, fn, x, w, seq):
 
 
 def _to_matrix_points(seq):
-    lk = PE._lock_middles(seq)[0]
+    lk = PE.lock_middles(seq)[0]
     return [np.zeros(3), np.array([1e-3, -2e-3, 5e-4]), np.array([0.4, lk - 1e-3, -0.9]), np.array([0.3, lk, 0.2])]
 
 
 def _from_matrix_points(seq):
     """(R, s): near the identity (Tait-Bryan: far from the lock; proper Euler: near it) and near the lock."""
-    lk = PE._lock_middles(seq)[0]
+    lk = PE.lock_middles(seq)[0]
     step = 1e-3 if lk in (0.0, -np.pi / 2) else -1e-3
     pts = [[0.4, lk + step, -0.9], [0.2, lk + 10 * step, 0.7]]
     if S.is_tait_bryan(seq):
         pts += [[1e-3, -2e-3, 5e-4], [0.0, 0.0, 0.0]]
-    return [PE._np_matrix(p, seq) for p in pts]
+    return [PE.np_matrix(p, seq) for p in pts]
 
 
 @pytest.mark.parametrize("backend", ["jax", "torch"])
@@ -361,12 +362,12 @@ def test_from_matrix_gradient_away_from_the_lock(backend, seq):
 
 def _quat_points(seq):
     """Unit q near the identity and 1e-3 and 1e-2 from the lock (s >> 1/u: the derivative exists)."""
-    lk = PE._lock_middles(seq)[0]
+    lk = PE.lock_middles(seq)[0]
     step = 1e-3 if lk in (0.0, -np.pi / 2) else -1e-3
     pts = [[0.4, lk + step, -0.9], [0.2, lk + 10 * step, 0.7]]
     if S.is_tait_bryan(seq):
         pts += [[1e-3, -2e-3, 5e-4]]
-    return [PE._np_quat(p, seq) for p in pts]
+    return [PEF._np_quat(p, seq) for p in pts]
 
 
 @pytest.mark.parametrize("backend", ["jax", "torch"])
@@ -420,7 +421,7 @@ def test_from_matrix_gradient_at_the_lock_is_the_lock_branch(seq):
     from cgconform.spec.quaternions import polar_factor
 
     for lock in (0, 1):
-        R = PE._np_matrix([0.4, 0.0, -0.9], seq, lock)  # exactly locked
+        R = PE.np_matrix([0.4, 0.0, -0.9], seq, lock)  # exactly locked
         want = _lock_branch_grad(lambda v: polar_factor(v), R, 0, seq)
         grads = {}
         for backend in ("jax", "torch"):
@@ -434,13 +435,13 @@ def test_from_matrix_gradient_at_the_lock_is_the_lock_branch(seq):
 
 @pytest.mark.parametrize("seq", ["XYZ", "zyx", "ZXZ", "xzx"])
 def test_from_quat_gradient_at_the_lock_is_the_lock_branch(seq):
-    """As for from_matrix: at an exact lock (properties.euler._lock_quat) the first angle's gradient is the
+    """As for from_matrix: at an exact lock (properties.euler_from._lock_quat) the first angle's gradient is the
     lock reading's derivative through R(q) / (q . q), the middle and third angles' are 0, on both
     backends, which agree."""
     pytest.importorskip("jax")
     pytest.importorskip("torch")
     for lock in (0, 1):
-        q = PE._lock_quat(0.4, seq, lock)
+        q = PEF._lock_quat(0.4, seq, lock)
         want = _lock_branch_grad(S.quat_rotation, q, 0, seq)
         grads = {}
         for backend in ("jax", "torch"):
