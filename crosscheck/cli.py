@@ -325,8 +325,32 @@ def cmd_laws(args) -> int:
     return EXIT_OK
 
 
+def _bench_suite(args) -> int:
+    """The suite's own speed per target: cases judged per second and where the time goes."""
+    from . import bench_suite
+    from .targets import make_target
+
+    targets = []
+    for name in args.target or ["impl-numpy"]:
+        try:
+            targets.append(make_target(name))
+        except Exception as e:  # a target that does not load measured nothing
+            err(f"cgconform bench --suite: {name} did not load: {e}")
+            return EXIT_USAGE
+    rows = bench_suite.suite(targets, args.profile, args.id, progress=lambda r: err(
+        f"  {r['target']}: {r['cases']} cases in {r['seconds']:.1f} s"))
+    if not any(r["cases"] for r in rows):
+        err("cgconform bench --suite: no case judged")
+        return EXIT_USAGE
+    print(bench_suite.markdown(rows))
+    write_json(args.json, rows)
+    return EXIT_OK
+
+
 def cmd_bench(args) -> int:
     """Ratios of impl's batched conversions to scipy's Rotation on the same inputs."""
+    if args.suite:
+        return _bench_suite(args)
     try:
         from . import bench
         import scipy  # noqa: F401
@@ -474,6 +498,14 @@ def parser() -> argparse.ArgumentParser:
     bn.add_argument("--regimes", type=int, nargs="?", const=2000, default=0, metavar="N",
                     help="instead: accuracy against the exact oracle, impl vs scipy, N seeded inputs per regime "
                          "(2000 by default; --no-jax: impl on numpy only)")
+    bn.add_argument("--suite", action="store_true",
+                    help="instead: the suite's own speed on each --target (default impl-numpy): cases judged per "
+                         "second, and the shares of the time in the oracle, in Hypothesis, in the target and in the "
+                         "judge (every law run twice in this process: plain, then profiled)")
+    bn.add_argument("--target", action="append", help="with --suite: a target to measure (repeatable)")
+    bn.add_argument("--profile", choices=("quick", "default", "thorough"), default="quick",
+                    help="with --suite: the examples per law (as in check)")
+    bn.add_argument("--id", action="append", help="with --suite: only this spec ID (repeatable)")
     bn.set_defaults(fn=cmd_bench)
     return p
 

@@ -62,6 +62,11 @@ def cached(kind: str, formula: Formula, dtype, ex: dict, compute):
     return hit
 
 
+def clear_cache() -> None:
+    """Forget every cached oracle answer (a benchmark's cold start)."""
+    _CACHE.clear()
+
+
 def oracle_of(formula: Formula, dtype, ex: dict):
     return cached("oracle", formula, dtype, ex, lambda: formula.oracle_for(dtype)(**ex))
 

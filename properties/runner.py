@@ -150,6 +150,19 @@ class _Worst(Exception):
     """Raised by the shrinking pass at a case of the worst severity class: what Hypothesis shrinks."""
 
 
+_STRATEGIES: dict = {}
+
+
+def strategy_of(law: Law, dtype: str):
+    """The law's strategy for a dtype, built once per process: Hypothesis describes a strategy (the
+    source of each lambda in it, parsed) the first time it draws from it, which cost more than the
+    drawing itself when every run built it anew. One object or a new equal one draws the same."""
+    key = (law.name, str(dtype))
+    if key not in _STRATEGIES:
+        _STRATEGIES[key] = law.strategy(np.dtype(dtype))
+    return _STRATEGIES[key]
+
+
 def _run_all(law: Law, dtype: str, profile: str, seed: int | None, judge, shrink: bool = True,
              fixed: bool = True) -> None:
     """The law's fixed cases (unless ``fixed`` is False), then Hypothesis's. ``judge(case,
@@ -165,7 +178,7 @@ def _run_all(law: Law, dtype: str, profile: str, seed: int | None, judge, shrink
         if not one(case):
             reject()
 
-    test = _settings(profile, seed, shrink, law.cost)(given(law.strategy(np.dtype(dtype)))(body))
+    test = _settings(profile, seed, shrink, law.cost)(given(strategy_of(law, dtype))(body))
     if seed is not None:
         test = hseed(seed)(test)
     test()
