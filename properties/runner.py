@@ -157,7 +157,7 @@ def strategy_of(law: Law, dtype: str):
     """The law's strategy for a dtype, built once per process: Hypothesis describes a strategy (the
     source of each lambda in it, parsed) the first time it draws from it, which cost more than the
     drawing itself when every run built it anew. One object or a new equal one draws the same."""
-    key = (law.name, str(dtype))
+    key = (law.strategy, str(dtype))  # the function itself: a test's law of the same name has its own
     if key not in _STRATEGIES:
         _STRATEGIES[key] = law.strategy(np.dtype(dtype))
     return _STRATEGIES[key]
