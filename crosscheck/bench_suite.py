@@ -2,7 +2,8 @@
 
 Each target's laws run in this process as `check` runs them (the runner, derandomised, the
 profile's examples), from a cold oracle cache, while a sampling thread reads the main thread's
-stack every millisecond and files each sample under one of four shares:
+stack every millisecond and files each sample, weighted by the time since the one before, under
+one of four shares:
 
 - the target: inside ``Target.call`` (the library's code and its adapter's conversions);
 - the oracle: the exact arithmetic, wherever it is asked for (the oracles, the bounds, the laws'
@@ -62,15 +63,22 @@ class _Sampler(threading.Thread):
     def __init__(self, thread_id: int, interval: float = 0.001):
         super().__init__(daemon=True)
         self.thread_id, self.interval = thread_id, interval
-        self.counts = dict.fromkeys(SHARES, 0)
+        self.counts = dict.fromkeys(SHARES, 0.0)
         self.done = threading.Event()
         self.spec_dir = _spec_dir()
 
     def run(self):
+        # Each sample counts the time since the one before: the sampler needs the GIL, so it wakes
+        # every millisecond while the main thread waits outside Python (jax's dispatch, say) but
+        # only every switch interval (5 ms) while it runs Python; counting samples alone would
+        # overweight the first.
+        last = time.perf_counter()
         while not self.done.wait(self.interval):
             frame = sys._current_frames().get(self.thread_id)
+            now = time.perf_counter()
             if frame is not None:
-                self.counts[classify(frame, self.spec_dir)] += 1
+                self.counts[classify(frame, self.spec_dir)] += now - last
+            last = now
 
 
 def _run(target, laws, profile: str) -> tuple[int, int, dict]:
