@@ -98,6 +98,16 @@ def _covers(dev: dict, result: dict) -> bool:
     return True
 
 
+def covering(known: dict | None, law: str, dtype: str, names) -> dict | None:
+    """The deviation of ``known`` that covers a failure of ``law`` in ``dtype`` on a target called
+    one of ``names`` (a law run's, as `check` judges it: a deviation with tcIds is the vectors'), or
+    None. The pytest plugin marks such a law xfail."""
+    if not known or (known.get("target") and known["target"] not in names):
+        return None
+    return next((d for d in known["deviations"]
+                 if d.get("tcIds") is None and _covers(d, {"law": law, "dtype": dtype})), None)
+
+
 def apply(results: list[dict], known: dict | None, names, vectors: bool) -> tuple[list[dict], str]:
     """Mark the failing results (LawResult JSON dicts) that a deviation covers as "known", with its
     reason. Only the deviations of the file's target apply (its "target", when given, must be one of
