@@ -28,6 +28,8 @@ ADAPTERS: dict[str, str] = {
     "pyquaternion": _A + "pyquaternion_:PyQuaternion",
     "numpy-quaternion": _A + "numpy_quaternion:NumpyQuaternion",
     "spatialmath": _A + "spatialmath_:Spatialmath",
+    "jaxlie": _A + "jaxlie_:Jaxlie",
+    "pypose": _A + "pypose_:PyPose",
 }
 
 
