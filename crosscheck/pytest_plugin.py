@@ -42,6 +42,15 @@ class CgconformFailure(Exception):
         self.result = result
 
 
+class CgconformError(Exception):
+    """A law the suite could not judge (its own code or strategy failed): not a CgconformFailure,
+    so never the known deviation an xfail accepts (``raises`` covers failures only)."""
+
+    def __init__(self, result):
+        super().__init__(result.message)
+        self.result = result
+
+
 class LawItem(pytest.Item):
     """One law on the target in one dtype."""
 
@@ -56,14 +65,16 @@ class LawItem(pytest.Item):
         result = run_law(self.law, target, self.dtype, self.config.getoption("cgconform_profile"))
         if result.status == "skip":
             pytest.skip(result.message)
-        if result.status in ("fail", "error"):
+        if result.status == "error":
+            raise CgconformError(result)
+        if result.status == "fail":
             raise CgconformFailure(result)
 
     def repr_failure(self, excinfo, style=None):
-        if not isinstance(excinfo.value, CgconformFailure):
+        if not isinstance(excinfo.value, (CgconformFailure, CgconformError)):
             return super().repr_failure(excinfo)
         r = excinfo.value.result
-        if r.status == "error":
+        if isinstance(excinfo.value, CgconformError):
             lines = [f"{r.law} [{r.dtype}] could not be judged (an error of the suite or of its strategy): "
                      f"{r.message}"]
         else:

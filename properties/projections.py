@@ -20,10 +20,10 @@ from hypothesis import strategies as st
 
 from cgconform.spec import exact as EX
 from cgconform.spec import get
-from cgconform.spec.exact import MP, to_fraction, to_mp, vsub
+from cgconform.spec.exact import MP, vsub
 
 from .accuracy import finite_or_out_of_domain as _finite
-from .accuracy import (accuracy_law, call_in_domain, component_bounds, flat, flushes, in_domain, nan_law,
+from .accuracy import (accuracy_law, as_mp, call_in_domain, component_bounds, flat, flushes, in_domain, nan_law,
                        rejects_law, skip_if_flushed)
 from .law import OutOfDomain, Violation, dtype_of, law
 from .strategies import case, cast, exp_range, floats, scalars, vectors
@@ -35,10 +35,6 @@ V = vectors
 
 def as_fractions(a):
     return EX.fractions_of(np.asarray(a))
-
-
-def as_mpf(x):
-    return x if hasattr(x, "_mpf_") else to_mp(to_fraction(x))
 
 
 def bound_of(fid, target, dtype, /, **ex):
@@ -59,7 +55,7 @@ def exact_answer(fid, **ex):
 
 def as_float(x):
     """A float for messages (inf beyond the range, never an OverflowError)."""
-    return float(as_mpf(x))
+    return float(as_mp(x))
 
 
 
@@ -81,13 +77,13 @@ def answer(target, fid, /, **case):
 def check_bound(err, bound, what):
     worst, at = 0.0, 0
     for i, (e, b) in enumerate(zip(err, bound)):
-        e, b = as_mpf(e), as_mpf(b)
+        e, b = as_mp(e), as_mp(b)
         r = math.inf if not MP.isfinite(e) else (float(e / b) if b > 0 else (0.0 if e == 0 else math.inf))
         if r > worst:
             worst, at = r, i
     if worst > 1:
-        raise Violation(f"{what}: component {at} off by {float(as_mpf(err[at])):.3g}, "
-                        f"bound {float(as_mpf(bound[at])):.3g}", worst)
+        raise Violation(f"{what}: component {at} off by {float(as_mp(err[at])):.3g}, "
+                        f"bound {float(as_mp(bound[at])):.3g}", worst)
     return worst
 
 
@@ -98,7 +94,7 @@ def abs_err(got, exact):
         if isinstance(g, float) and not math.isfinite(g):
             out.append(MP.inf)
         else:
-            out.append(abs(as_mpf(g) - as_mpf(x)))
+            out.append(abs(as_mp(g) - as_mp(x)))
     return out
 
 
@@ -110,21 +106,21 @@ def mv(M, p):
     """M p exactly (M nested lists, p a list): Fractions where all are rational, else mpf."""
     if all(_is_rational(x) for x in p) and all(_is_rational(m) for row in M for m in row):
         return [sum((m * x for m, x in zip(row, p)), Fraction(0)) for row in M]
-    return [sum((as_mpf(m) * as_mpf(x) for m, x in zip(row, p)), MP.mpf(0)) for row in M]
+    return [sum((as_mp(m) * as_mp(x) for m, x in zip(row, p)), MP.mpf(0)) for row in M]
 
 
 def mv_err(M, B, p, E):
     """|M^ p^ - M p|_i <= sum_j (|M_ij| + B_ij) E_j + B_ij |p_j| for |M^ - M| <= B, |p^ - p| <= E."""
-    return [sum(((abs(as_mpf(m)) + b) * as_mpf(e) + b * abs(as_mpf(x)) for m, b, x, e in zip(row, brow, p, E)),
+    return [sum(((abs(as_mp(m)) + b) * as_mp(e) + b * abs(as_mp(x)) for m, b, x, e in zip(row, brow, p, E)),
                 MP.mpf(0)) for row, brow in zip(M, B)]
 
 
 def quot_err(X, EX_, W, EW):
     """|X^/W^ - X/W| <= (E_X |W| + |X| E_W) / ((|W| - E_W) |W|), for |X^ - X| <= E_X, |W^ - W| <= E_W."""
-    aW = abs(as_mpf(W))
+    aW = abs(as_mp(W))
     if not aW > EW:
         raise OutOfDomain("W within its error of 0")
-    return (EX_ * aW + abs(as_mpf(X)) * EW) / ((aW - EW) * aW)
+    return (EX_ * aW + abs(as_mp(X)) * EW) / ((aW - EW) * aW)
 
 
 def homogeneous(p):
@@ -267,14 +263,14 @@ def _vanishing(target, c):
     X1, X2 = exact_answer("project.perspective", A=Af, d=df), exact_answer("project.perspective", A=A2f, d=df)
     a = [X2[i] - X1[i] for i in range(2)]
     b = [VP[i] - X1[i] for i in range(2)]
-    Ea = [as_mpf(B1[i]) + as_mpf(B2[i]) for i in range(2)]
-    Eb = [as_mpf(B1[i]) for i in range(2)]
+    Ea = [as_mp(B1[i]) + as_mp(B2[i]) for i in range(2)]
+    Eb = [as_mp(B1[i]) for i in range(2)]
     ah = [P2[i] - P1[i] for i in range(2)]
     bh = [VP[i] - P1[i] for i in range(2)]
     cross = ah[0] * bh[1] - ah[1] * bh[0]
-    bound = (abs(as_mpf(a[0])) * Eb[1] + Ea[0] * abs(as_mpf(b[1])) + Ea[0] * Eb[1]
-             + abs(as_mpf(a[1])) * Eb[0] + Ea[1] * abs(as_mpf(b[0])) + Ea[1] * Eb[0])
-    return check_bound([abs(as_mpf(cross))], [bound], f"(P2 - P1) x (VP - P1) for P1 = {[as_float(x) for x in P1]}, "
+    bound = (abs(as_mp(a[0])) * Eb[1] + Ea[0] * abs(as_mp(b[1])) + Ea[0] * Eb[1]
+             + abs(as_mp(a[1])) * Eb[0] + Ea[1] * abs(as_mp(b[0])) + Ea[1] * Eb[0])
+    return check_bound([abs(as_mp(cross))], [bound], f"(P2 - P1) x (VP - P1) for P1 = {[as_float(x) for x in P1]}, "
                                               f"P2 = {[as_float(x) for x in P2]}, VP = {[as_float(x) for x in VP]}")
 
 

@@ -22,10 +22,10 @@ from cgconform.spec.exact import MP, to_mp, unit_roundoff, vcross, vdot, vnorm, 
 from cgconform.spec.projections import LOOK_AT_SURE, pi_below
 
 from .accuracy import finite_or_out_of_domain as _finite
-from .accuracy import accuracy_law, flat, nan_law, rejects_law, skip_if_flushed
+from .accuracy import accuracy_law, as_mp, flat, nan_law, rejects_law, skip_if_flushed
 from .law import OutOfDomain, Violation, dtype_of, law
 from .projections import (V, abs_err, answer, as_fractions, bound4, bound_of, call, check_bound, exact_answer, as_float,
-                          homogeneous, as_mpf, mv, mv_err, positives, quot_err, scalar)
+                          homogeneous, mv, mv_err, positives, quot_err, scalar)
 from .strategies import case, cast, floats, magnitudes, scalars
 
 
@@ -149,14 +149,14 @@ def _target_on_axis(target, c):
      "(multilinearity and Hadamard; R the exact rows, |B_i| the rows' bound 2-norms)")
 def _rotation(target, c):
     ex, M, B, Mh = _look(target, c)
-    R = [[as_mpf(x) for x in row[:3]] for row in M[:3]]
+    R = [[as_mp(x) for x in row[:3]] for row in M[:3]]
     Rh = [row[:3] for row in Mh[:3]]
     Bb = [row[:3] for row in B[:3]]
     err, bound = [], []
     for i in range(3):
         for j in range(3):
             g = sum((Rh[i][k] * Rh[j][k] for k in range(3)), Fraction(0))
-            err.append(abs(as_mpf(g - (1 if i == j else 0))))
+            err.append(abs(as_mp(g - (1 if i == j else 0))))
             bound.append(sum((abs(R[i][k]) * Bb[j][k] + Bb[i][k] * abs(R[j][k]) + Bb[i][k] * Bb[j][k]
                               for k in range(3)), MP.mpf(0)))
     (a, b, cc), (d, e, f), (g, h, i) = Rh
@@ -164,7 +164,7 @@ def _rotation(target, c):
     pad = MP.mpf(1)
     for row in Bb:
         pad *= 1 + MP.sqrt(sum((x ** 2 for x in row), MP.mpf(0)))
-    err.append(abs(as_mpf(det - 1)))
+    err.append(abs(as_mp(det - 1)))
     bound.append(pad - 1)
     return check_bound(err, bound, f"R R^T - I and det R - 1 (det = {as_float(det)!r})")
 
@@ -365,7 +365,7 @@ def _monotone_law(fid):
             E = mv_err(M, B, p, [0] * 4)
             if got[3] == 0:
                 raise Violation("W = 0 on the axis")
-            z.append(as_mpf(clip[2]) / as_mpf(clip[3]))
+            z.append(as_mp(clip[2]) / as_mp(clip[3]))
             zh.append(got[2] / got[3])
             e.append(quot_err(clip[2], E[2], clip[3], E[3]))
         if not z[1] - z[0] > e[0] + e[1]:
@@ -436,7 +436,7 @@ def _equals_frustum(target, c):
     F, P = flat(exact_answer("view.frustum", **exf)), flat(exact_answer("view.perspective", **exp_))
     Fh = flat(as_fractions(call(target, "view.frustum", **{k: np.asarray(v, dtype=dt) for k, v in fr.items()})))
     Ph = flat(as_fractions(call(target, "view.perspective", fovy=fovy, aspect=aspect, near=n, far=f)))
-    bound = [bf + bp + abs(as_mpf(x) - as_mpf(y)) for bf, bp, x, y in zip(BF, BP, F, P)]
+    bound = [bf + bp + abs(as_mp(x) - as_mp(y)) for bf, bp, x, y in zip(BF, BP, F, P)]
     return check_bound(abs_err(Fh, Ph), bound, "frustum against perspective")
 
 
@@ -563,7 +563,7 @@ def _pipeline(target, c):
     win = call(target, "view.viewport", ndc=ndc, **{k: c[k] for k in vp})
     centre = [vp["x"] + vp["width"] / 2, vp["y"] + vp["height"] / 2]
     half = [vp["width"] / 2, vp["height"] / 2]
-    bound = [B[i] + abs(as_mpf(half[i])) * (a_priori[i] + abs(as_mpf(nf[i] - ndc_exact[i]))) for i in range(2)]
+    bound = [B[i] + abs(as_mp(half[i])) * (a_priori[i] + abs(as_mp(nf[i] - ndc_exact[i]))) for i in range(2)]
     worst = check_bound(abs_err(np.asarray(win)[:2].tolist(), centre), bound, f"window {np.asarray(win).tolist()} "
                                                                         f"against the centre")
     # the camera's own axes: side s = f x up, up u = s x f (directions only: the points are rounded)
@@ -585,12 +585,12 @@ def _pipeline(target, c):
         got_ = mv(Ph, mv(Vh, ph))
         if got_[3] == 0:
             raise Violation(f"W = 0 for the point {name} the target")
-        exact_ndc = as_mpf(clip_[comp]) / as_mpf(clip_[3])
+        exact_ndc = as_mp(clip_[comp]) / as_mp(clip_[3])
         try:
             err = quot_err(clip_[comp], Ec_[comp], clip_[3], Ec_[3])
         except OutOfDomain:
             continue
-        got_ndc = as_mpf(got_[comp]) / as_mpf(got_[3])
+        got_ndc = as_mp(got_[comp]) / as_mp(got_[3])
         if abs(exact_ndc) > err and (got_ndc > 0) != (exact_ndc > 0):
             raise Violation(f"a point {name} the target in the camera's frame has NDC {'xy'[comp]} = "
                             f"{float(got_ndc):.3g}, the exact pipeline {float(exact_ndc):.3g}: the image is "

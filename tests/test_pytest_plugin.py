@@ -15,7 +15,7 @@ PLANTED = "tests.targets.planted_adapters:XyzwSwap"  # scipy's adapter with [w, 
 
 
 def _pytest(tmp_path, *args):
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT), str(tmp_path)]))
     return subprocess.run([sys.executable, "-m", "pytest", "-q", "-rA", "-p", "no:cacheprovider", *args],
                           cwd=tmp_path, env=env, capture_output=True, text=True, timeout=600)
 
@@ -52,6 +52,30 @@ def test_a_planted_adapter_fails_at_its_worst_case_and_a_known_deviation_is_a_st
     assert "quat.to_matrix:composition [float64] on planted-xyzw-swap: wrong answer" in r.stdout
     assert "worst case: R(pq) vs R(p) R(q)" in r.stdout
     assert "replay: cgconform replay quat.to_matrix:composition --target planted-xyzw-swap --case" in r.stdout
+
+
+STRINGS = """
+import numpy as np
+from cgconform.properties import Target
+
+
+class Strings(Target):  # answers strings: the nan law's own arithmetic then raises (an error, no verdict)
+    name = "strings"
+
+    def ops(self):
+        return {"quat.conjugate": lambda q: np.array(["a", "b", "c", "d"])}
+"""
+
+
+def test_a_law_the_suite_could_not_judge_is_never_the_known_deviation(tmp_path):
+    (tmp_path / "strtarget.py").write_text(STRINGS)
+    known = tmp_path / "known.json"
+    known.write_text(json.dumps({"deviations": [{"law": "quat.conjugate:nan", "reason": "a failure, accepted"}]}))
+    r = _pytest(tmp_path, "--cgconform-target", "strtarget:Strings", "--cgconform-id", "quat.conjugate",
+                "--cgconform-known", str(known))
+    got = _outcomes(r.stdout)
+    assert got["cgconform[strings]::quat.conjugate:nan[float64]"] == "FAILED", r.stdout
+    assert "could not be judged" in r.stdout
 
 
 def test_impl_passes_as_items_named_as_check_names_its_results(tmp_path):

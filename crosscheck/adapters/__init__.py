@@ -16,6 +16,7 @@ products the gradient laws use."""
 from __future__ import annotations
 
 import importlib.metadata
+import inspect
 from typing import Callable
 
 import numpy as np
@@ -53,6 +54,16 @@ class Adapter(Target):
     def describe_conventions(self) -> str:
         c = self.conventions
         return "; ".join(f"{k}: {v}" for k, v in c.items()) if isinstance(c, dict) else str(c)
+
+
+def keywords(fn) -> frozenset:
+    """The parameter names of ``fn``'s signature: how an adapter tells a library's versions apart
+    (an option added, renamed or with a new default) and passes each option explicitly; empty for
+    a function without a signature (a cython method), where the adapter does the work itself."""
+    try:
+        return frozenset(inspect.signature(fn).parameters)
+    except (TypeError, ValueError):
+        return frozenset()
 
 
 def lookup(obj, *names, required=False):

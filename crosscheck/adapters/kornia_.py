@@ -13,9 +13,8 @@ yaw, pitch, roll); the other 22 sequences are Unsupported.
 from __future__ import annotations
 
 import importlib
-import inspect
 
-from . import TensorAdapter, lookup, only_sequences
+from . import TensorAdapter, keywords, lookup, only_sequences
 
 DOCS = "https://kornia.readthedocs.io/en/latest/geometry.conversions.html"
 QUAT_DOCS = "https://kornia.readthedocs.io/en/latest/geometry.quaternion.html"
@@ -35,11 +34,7 @@ def _wxyz(fn, conv):
     as it is where kornia is wxyz only."""
     if fn is None:
         return None
-    try:
-        has_order = "order" in inspect.signature(fn).parameters
-    except (TypeError, ValueError):
-        has_order = False
-    if not has_order:
+    if "order" not in keywords(fn):
         return fn
     order = lookup(conv, "QuaternionCoeffOrder", required=True).WXYZ
     return lambda x: fn(x, order=order)

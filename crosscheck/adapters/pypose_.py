@@ -18,9 +18,7 @@ space (Teed and Deng's tangent space backpropagation): the gradient they give an
 ops as a user calls them (TensorAdapter), so the gradient laws judge exactly that."""
 from __future__ import annotations
 
-import inspect
-
-from . import TensorAdapter, lookup, only_sequences, unit_only, wxyz_to_xyzw, xyzw_to_wxyz
+from . import TensorAdapter, keywords, lookup, only_sequences, unit_only, wxyz_to_xyzw, xyzw_to_wxyz
 
 DOCS = "https://pypose.org/docs/main/"
 _GEN = DOCS + "generated/pypose."
@@ -34,10 +32,7 @@ INV_DOC = _GEN + "Inv"  # SO3: "y_i = conj(x_i) = [-nu_i, w_i]"
 def _options(fn, **wanted):
     """The keyword options ``fn``'s signature has, from ``wanted`` (passed explicitly, so a changed
     default in another version does not change the function judged); {} without a signature."""
-    try:
-        params = inspect.signature(fn).parameters
-    except (TypeError, ValueError):
-        return {}
+    params = keywords(fn)
     return {k: v for k, v in wanted.items() if k in params}
 
 

@@ -6,19 +6,14 @@ no implicit normalisation of quaternions ("we assume unit quaternions to be of u
 the only edge work here is the quaternion order and the batch layout of unitquat_slerp."""
 from __future__ import annotations
 
-import inspect
-
-from cgconform.crosscheck.adapters import TensorAdapter, lookup, wxyz_to_xyzw, xyzw_to_wxyz
+from cgconform.crosscheck.adapters import TensorAdapter, keywords, lookup, wxyz_to_xyzw, xyzw_to_wxyz
 
 
 def _flag(fn, value, *names):
     """``{name: value}`` for the first of ``names`` that ``fn``'s signature has (roma renamed
     shortest_path to shortest_arc in 1.3.0, and its default changed: False in 1.2.x), so the flag
     is always passed explicitly; {} when it has neither."""
-    try:
-        params = inspect.signature(fn).parameters
-    except (TypeError, ValueError):
-        return {}
+    params = keywords(fn)
     return next(({n: value} for n in names if n in params), {})
 
 

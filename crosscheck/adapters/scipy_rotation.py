@@ -12,12 +12,11 @@ matrix, a (3,) rotation vector, a float angle) and looped over the batch, where 
 scipy the whole batch as one stack."""
 from __future__ import annotations
 
-import inspect
 import itertools
 
 import numpy as np
 
-from . import Adapter, in_input_dtype, lookup, per_item, unit_only, wxyz_to_xyzw, xyzw_to_wxyz
+from . import Adapter, in_input_dtype, keywords, lookup, per_item, unit_only, wxyz_to_xyzw, xyzw_to_wxyz
 
 
 def _version_tuple(version: str) -> tuple:
@@ -34,10 +33,7 @@ def _version_tuple(version: str) -> tuple:
 def _accepts(fn, keyword: str) -> bool:
     """Whether ``fn`` takes ``keyword`` (scipy < 1.14 has no scalar_first; cython methods may
     have no signature, in which case we reorder ourselves)."""
-    try:
-        return keyword in inspect.signature(fn).parameters
-    except (TypeError, ValueError):
-        return False
+    return keyword in keywords(fn)
 
 
 class RotationAPI:
