@@ -60,10 +60,99 @@ def _batch_checked(formula_id: str, fn: Callable) -> Callable:
             except ValueError:
                 raise DomainError(arg.name, f"batch shape {b} does not broadcast with {batch} of {first}") from None
             first = first or arg.name
-        result = fn(*args, **kwargs)
-        return _finite_inputs(formula_id, bound, result)
+        if _compilable(sig, bound):
+            return _compiled_call(formula_id, fn, bound)
+        return _finite_inputs(formula_id, bound, fn(*args, **kwargs))
 
     return checked
+
+
+# --- jax: compiled once per shape, for an eager caller ----------------------------------------------
+#
+# Eager jax dispatches every primitive on its own (tens of microseconds each, a few hundred per
+# call), so on jax a function is compiled with jax.jit once per formula, input shapes and dtypes and
+# string arguments, and its bad-input checks are deferred: traced, reject and refuse record the
+# mask (deferred_checks) and the call raises the first DomainError the eager function would have.
+# Compiled and eager must give the same bits, and XLA contracts a * b + c into an FMA where the CPU
+# has one: so this is done only where a probe shows that it does not (XLA_FLAGS with
+# --xla_cpu_max_isa=AVX, which the suite's harness sets, properties.target.backend_module).
+
+_COMPILED: dict = {}  # key -> (jitted function, [(argument, rule)] of its deferred checks)
+_EAGER_ONLY: set = set()  # formulas whose code reads values in Python (cannot be traced)
+_JIT_EXACT: list = []  # [bool]: the probe's answer, once per process
+
+
+def _compilable(sig, bound) -> bool:
+    if not bound or any(p.kind in (p.VAR_POSITIONAL, p.VAR_KEYWORD) for p in sig.parameters.values()):
+        return False
+    arrays = [v for v in bound.values() if not isinstance(v, str)]
+    if not arrays or not all(array_api_compat.is_jax_array(v) and not is_traced(v) for v in arrays):
+        return False  # numpy, torch, Python numbers, or inside the caller's own jit/grad
+    return not _EAGER.get() and jit_matches_eager()
+
+
+_EAGER = contextvars.ContextVar("cgconform_eager_jax", default=False)
+
+
+@contextlib.contextmanager
+def eager_jax():
+    """Within the block, impl on jax runs eagerly, primitive by primitive (what it compiles must
+    give the same bits: tests/test_backends.py)."""
+    token = _EAGER.set(True)
+    try:
+        yield
+    finally:
+        _EAGER.reset(token)
+
+
+def jit_matches_eager() -> bool:
+    """Does jax.jit give eager jax's bits here, i.e. not fuse a * b + c into an FMA? (Compared on
+    values where the fused and the two-step results differ, in a vector long enough for SIMD.)"""
+    if not _JIT_EXACT:
+        import jax
+        import jax.numpy as jnp
+
+        a = jnp.asarray([1.0 + 2.0 ** -12] * 16, dtype=jnp.float32)  # a * a has a 2^-24 the product drops
+        c = -(a * a)
+        fused = jax.jit(lambda a, c: a * a + c)(a, c)
+        _JIT_EXACT.append(bool(jnp.all(fused == a * a + c)))
+    return _JIT_EXACT[0]
+
+
+def _compiled_call(formula_id: str, fn, bound: dict):
+    import jax
+
+    if formula_id in _EAGER_ONLY:
+        return _finite_inputs(formula_id, bound, fn(**bound))
+    strings = tuple((k, v) for k, v in bound.items() if isinstance(v, str))
+    arrays = {k: v for k, v in bound.items() if not isinstance(v, str)}
+    key = (formula_id, strings, tuple((k, v.shape, v.dtype, v.weak_type) for k, v in arrays.items()))
+    entry = _COMPILED.get(key)
+    if entry is None:
+        checks: list = []
+
+        def run(arrays):
+            named = {**arrays, **dict(strings)}
+            with deferred_checks() as sink:
+                result = _finite_inputs(formula_id, named, fn(**named))
+            checks[:] = [(name, rule) for _, name, rule in sink]
+            return result, [bad for bad, _, _ in sink]
+
+        jitted = jax.jit(run)
+        try:
+            out = jitted(arrays)
+        except jax.errors.JAXTypeError:  # a value read in Python: this formula stays eager
+            _EAGER_ONLY.add(formula_id)
+            return _finite_inputs(formula_id, bound, fn(**bound))
+        _COMPILED[key] = entry = (jitted, checks)
+    else:
+        out = entry[0](arrays)
+    result, flags = out
+    if flags:
+        for bad, (name, rule) in zip(np.asarray(jax.numpy.stack(flags)), entry[1]):
+            if bad:
+                raise DomainError(name, rule)
+    return result
 
 
 def _finite_inputs(formula_id: str, bound: dict, result):
@@ -206,13 +295,45 @@ def reject(xp, bad, result, name: str, rule: str):
     """Bad input, element-wise: raise (eager) or give NaN (traced). ``bad`` is a boolean array
     broadcastable against ``result``'s batch shape (one trailing axis of ``result`` added if
     needed)."""
-    if is_traced(bad) or is_traced(result):
+    if _DEFERRED.get() is None and (is_traced(bad) or is_traced(result)):
         while bad.ndim < result.ndim:
             bad = bad[..., None]
         return xp.where(bad, xp.asarray(float("nan"), dtype=result.dtype), result)
-    if bool(xp.any(bad)):
-        raise DomainError(name, rule)
+    refuse(xp, bad, name, rule)
     return result
+
+
+def refuse(xp, bad, name: str, rule: str) -> None:
+    """DomainError(name, rule) if any of ``bad``: at once when eager; after the call when compiled
+    for an eager caller (impl.compiled records it); never under tracing, where the caller answers
+    NaN (or False) instead."""
+    sink = _DEFERRED.get()
+    if sink is not None:
+        sink.append((xp.any(bad), name, rule))
+    elif not is_traced(bad) and bool(xp.any(bad)):
+        raise DomainError(name, rule)
+
+
+# the checks of a function being compiled for an eager caller: (any bad, argument, rule), in the
+# order the eager function would raise them (impl.compiled)
+_DEFERRED: contextvars.ContextVar = contextvars.ContextVar("cgconform_deferred_checks", default=None)
+
+
+def deferring() -> bool:
+    """True while a function is being compiled for an eager caller (deferred_checks)."""
+    return _DEFERRED.get() is not None
+
+
+@contextlib.contextmanager
+def deferred_checks():
+    """Within the block, reject and refuse record their checks in the list yielded instead of
+    raising or giving NaN."""
+    sink: list = []
+    token = _DEFERRED.set(sink)
+    try:
+        yield sink
+    finally:
+        _DEFERRED.reset(token)
 
 
 def unit_roundoff(xp, dtype) -> float:

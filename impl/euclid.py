@@ -7,9 +7,9 @@ the squares in double length (exact products, compensated sums) and corrects the
 Newton step: correctly rounded but for ties within about u^2, as BLAS nrm2's 80-bit sum is."""
 from __future__ import annotations
 
-from cgconform.spec.errors import DomainError
 
-from .core import asarrays, constant, implements, is_traced, lastdot, need_shape, reject, to_binade, unit_roundoff
+from .core import (asarrays, constant, implements, lastdot, need_shape, refuse, reject, to_binade,
+                   unit_roundoff)
 
 __all__ = ["dot", "cross", "norm", "distance", "normalize", "angle", "perpendicular",
            "vector_projection", "scalar_projection"]
@@ -187,8 +187,7 @@ def perpendicular(P, Q):
     need_shape("P", P, (3,))
     need_shape("Q", Q, (3,))
     for name, v in (("P", P), ("Q", Q)):  # a yes/no answer has no NaN to give
-        if not is_traced(v) and not bool(xp.all(xp.isfinite(v))):
-            raise DomainError(name, "must be finite (perpendicular is a yes/no question)")
+        refuse(xp, ~xp.isfinite(v), name, "must be finite (perpendicular is a yes/no question)")
     p, _ = _scaled(xp, P)
     q, _ = _scaled(xp, Q)
     u = unit_roundoff(xp, P.dtype)

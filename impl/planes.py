@@ -9,7 +9,8 @@ from __future__ import annotations
 from cgconform.spec.errors import DomainError
 from cgconform.spec.planes import contains_tolerance, convex_tolerance, unit_check_tolerance, unit_rule
 
-from .core import asarrays, implements, is_traced, lastdot, need_shape, reject, to_binade, unit_roundoff
+from .core import (asarrays, deferring, implements, is_traced, lastdot, need_shape, refuse, reject, to_binade,
+                   unit_roundoff)
 from .euclid import cross_kernel, plain_norm
 
 __all__ = ["plane_point", "plane_residual", "plane_contains", "line_explicit", "polygon_convex",
@@ -28,17 +29,15 @@ def _need_unit(xp, n, name, result):
 
 def _need_finite(xp, name, x, what):
     """A yes/no answer has no NaN to give: non-finite input raises (eagerly; not under tracing)."""
-    if not is_traced(x) and not bool(xp.all(xp.isfinite(x))):
-        raise DomainError(name, f"must be finite ({what} is a yes/no question)")
+    refuse(xp, ~xp.isfinite(x), name, f"must be finite ({what} is a yes/no question)")
 
 
 def _predicate_reject(xp, bad, result, name, rule):
     """reject() for a boolean answer: under tracing, where there is neither an error nor a NaN
     to give, bad input answers False."""
-    if is_traced(bad) or is_traced(result):
+    if not deferring() and (is_traced(bad) or is_traced(result)):
         return result & ~bad
-    if bool(xp.any(bad)):
-        raise DomainError(name, rule)
+    refuse(xp, bad, name, rule)
     return result
 
 

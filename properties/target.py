@@ -3,6 +3,8 @@ edge (it converts to its own library, and to its own conventions, inside ``call`
 from __future__ import annotations
 
 import importlib
+import os
+import platform
 import shlex
 from typing import Callable
 
@@ -107,6 +109,7 @@ def backend_module(backend: str):
     if backend == "numpy":
         return np
     if backend == "jax":
+        set_suite_xla_flags()
         import jax
 
         jax.config.update("jax_enable_x64", True)  # float64 is asked for; float32 stays float32
@@ -116,6 +119,27 @@ def backend_module(backend: str):
     if backend == "torch":
         return importlib.import_module("torch")
     raise ValueError(f"unknown backend {backend!r}; one of {BACKENDS}")
+
+
+# XLA as the suite runs it, so that jax.jit gives eager jax's bits and impl compiles its functions
+# on jax (impl.core, _compiled_call; tests/test_backends.py compares): on x86-64 at the AVX level,
+# with no FMA to contract a * b + c into (and no result depending on AVX2 or AVX-512); without the
+# algebraic simplifier, which rewrites 0.5 A + 0.5 B as (A + B) 0.5 (overflowing where eager does
+# not), and without excess precision. The suite's calls are on a few elements, where compiling is
+# nearly all the cost: LLVM's optimiser is turned down (which halves it; without fast-math it
+# changes no result).
+SUITE_XLA_FLAGS = ("--xla_cpu_max_isa=AVX", "--xla_disable_hlo_passes=algsimp", "--xla_allow_excess_precision=false",
+                   "--xla_backend_optimization_level=0", "--xla_llvm_disable_expensive_passes=true")
+
+
+def set_suite_xla_flags() -> None:
+    """SUITE_XLA_FLAGS added to XLA_FLAGS (before jax's first computation in the process; later
+    they have no effect), but for those the environment sets itself."""
+    x86 = platform.machine().lower() in ("x86_64", "amd64")
+    flags = os.environ.get("XLA_FLAGS", "")
+    extra = [f for f in SUITE_XLA_FLAGS if f.split("=")[0] not in flags and (x86 or "max_isa" not in f)]
+    if extra:
+        os.environ["XLA_FLAGS"] = " ".join([flags, *extra]).strip()
 
 
 def backend_version(backend: str) -> str:
@@ -149,12 +173,10 @@ def backend_vjp(backend: str, fn: Callable, inputs: dict, weights) -> dict:
     names = [k for k, v in inputs.items() if not isinstance(v, str)]
     fixed = {k: v for k, v in inputs.items() if isinstance(v, str)}
     if backend == "jax":
-        import jax
-
         mod = backend_module("jax")
         args = [mod.asarray(np.asarray(inputs[n])) for n in names]
-        out, pull = jax.vjp(lambda *a: fn(**dict(zip(names, a)), **fixed), *args)
-        grads = pull(mod.asarray(np.asarray(weights, dtype=out.dtype).reshape(out.shape)))
+        weights = np.asarray(weights, dtype=np.result_type(*(a.dtype for a in args)))  # the output's dtype
+        grads = _jax_vjp(fn, names, fixed, args)(args, weights)
         return {n: np.asarray(g) for n, g in zip(names, grads)}
     if backend == "torch":
         torch = backend_module("torch")
@@ -164,6 +186,29 @@ def backend_vjp(backend: str, fn: Callable, inputs: dict, weights) -> dict:
         return {n: (a.grad.numpy() if a.grad is not None else np.zeros(a.shape, a.detach().numpy().dtype))
                 for n, a in args.items()}
     raise ValueError(f"{backend} has no autodiff")
+
+
+_VJPS: dict = {}
+
+
+def _jax_vjp(fn, names, fixed, args):
+    """(args, weights) -> the vjp of fn at args, compiled once per function, shapes and string
+    arguments where jax.jit gives eager jax's bits (impl.core.jit_matches_eager): eager, jax.vjp
+    traces every primitive of impl anew on each call, about a second a call."""
+    import jax
+
+    from cgconform.impl.core import jit_matches_eager
+
+    def pulled(args, weights):
+        out, pull = jax.vjp(lambda *a: fn(**dict(zip(names, a)), **fixed), *args)
+        return pull(weights.reshape(out.shape))
+
+    if not jit_matches_eager():
+        return lambda args, weights: pulled(args, jax.numpy.asarray(weights))
+    key = (fn, tuple(names), tuple(sorted(fixed.items())), tuple((a.shape, a.dtype) for a in args))
+    if key not in _VJPS:
+        _VJPS[key] = jax.jit(pulled)
+    return _VJPS[key]
 
 
 def probe_flush(backend: str) -> bool:

@@ -6,6 +6,12 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
+from cgconform.properties.target import set_suite_xla_flags
+
+# before any test computes on jax, in every worker: otherwise whether impl on jax is compiled, and
+# the bits jax's adapters give, would depend on which test a worker happens to run first
+set_suite_xla_flags()
+
 PROFILE = os.environ.get("CGCONFORM_PROFILE", "default")
 
 settings.register_profile("default", max_examples=40, derandomize=True, database=None, deadline=None,

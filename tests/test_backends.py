@@ -167,3 +167,70 @@ def test_norm_gradient_at_any_magnitude(backend, magnitude):
         norm(x).backward()
         got = x.grad.numpy()
     np.testing.assert_allclose(got, want, rtol=8 * 2.0 ** -53, atol=0)
+
+
+def _vector_cases(formula, per_group=8):
+    """Up to ``per_group`` tests of each dtype's groups of the ID's committed vectors, spread
+    evenly: the inputs at every regime the export chose (subnormal, the lock, half-turns, bad input)."""
+    import json
+    from importlib.resources import files
+
+    from cgconform.crosscheck.vectors_judge import case_of
+
+    path = files("cgconform.vectors") / f"{formula.id}.json"
+    if not path.is_file():
+        return []
+    cases = []
+    for group in json.loads(path.read_text())["testGroups"]:
+        tests = group["tests"]
+        step = max(1, len(tests) // per_group)
+        cases += [case_of(formula, t, group["dtype"]) for t in tests[::step][:per_group]]
+    return cases
+
+
+def _outcome(fn, case):
+    import jax.numpy as jnp
+
+    from cgconform.spec.errors import DomainError
+
+    args = {k: v if isinstance(v, str) or v is None else jnp.asarray(v) for k, v in case.items()}
+    try:
+        out = np.asarray(fn(**args))
+    except DomainError as e:
+        return ("raises", e.args)
+    if out.dtype.kind == "f":  # a NaN's sign and payload are not the answer (IEEE leaves them open)
+        out = np.where(np.isnan(out), np.asarray(np.nan, dtype=out.dtype), out)
+    return (out.dtype, out.shape, out.tobytes())
+
+
+def test_jit_gives_eager_bits_here():
+    """On x86-64, under the suite's XLA flags (no FMA), compiled jax gives eager jax's bits: else
+    impl on jax would silently fall back to eager (correct, but several times slower)."""
+    import platform
+
+    from cgconform.impl.core import jit_matches_eager
+
+    _backend("jax")
+    if platform.machine().lower() in ("x86_64", "amd64"):
+        assert jit_matches_eager()
+
+
+@pytest.mark.parametrize("formula", ARRAY_IDS, ids=lambda f: f.id)
+def test_compiled_equals_eager_on_jax(formula):
+    """impl on jax compiles each function once per shape (impl.core, _compiled_call) and defers its
+    bad-input checks: on the vectors' inputs it gives eager jax's answer bit for bit, and raises the
+    same DomainError (argument and rule) where eager raises."""
+    from cgconform.impl.core import eager_jax, jit_matches_eager
+
+    _backend("jax")
+    if not jit_matches_eager():
+        pytest.skip("jax.jit fuses into FMAs on this machine: impl on jax runs eagerly")
+    fn = IMPLS[formula.id]
+    cases = _vector_cases(formula)
+    if not cases:
+        pytest.skip(f"no vectors for {formula.id}")
+    for case in cases:
+        compiled = _outcome(fn, case)
+        with eager_jax():
+            eager = _outcome(fn, case)
+        assert compiled == eager, (case, compiled, eager)
