@@ -176,14 +176,16 @@ def check_target(name: str, laws, dtypes, profile="default", seed=None, timeout=
         ids = set(session.head["ids"])
         todo = [(law, d) for law in laws if set(law.ids) <= ids for d in dtypes if d in law.dtypes]
         for i, (law, dtype) in enumerate(todo):
-            if progress:
+            if progress:  # (done, total, what runs now), and after it the same with its result
                 progress(i, len(todo), law.name, dtype)
             msg, incident = session.ask({"law": law.name, "dtype": dtype})
             if incident:
-                report.results.append(_error(law, dtype, name, incident["message"], incident["case"]))
-                continue
-            msg["id"] = law.primary
+                msg = _error(law, dtype, name, incident["message"], incident["case"])
+            else:
+                msg["id"] = law.primary
             report.results.append(msg)
+            if progress:
+                progress(i + 1, len(todo), law.name, dtype, msg)
         return report
 
 
@@ -240,6 +242,8 @@ def check_vectors(name: str, docs, dtypes, tc=None, timeout=None, outcomes=None,
             res = (V.skipped_group(report.name, fid, g, why, tc, outcomes).to_json() if why else
                    _group(session, report.name, fid, g, tc, outcomes))
             report.results.append(dict(res, id=fid))
+            if progress:
+                progress(i + 1, len(todo), g["law"], g["dtype"], report.results[-1])
         return report
 
 

@@ -12,8 +12,8 @@ from pathlib import Path
 from .check import EXIT_OK, EXIT_USAGE, EXIT_VIOLATION
 from .cli_vectors import (cmd_diff, cmd_record, cmd_vectors_check, cmd_vectors_export,  # noqa: F401
                           cmd_vectors_tightness, default_vectors_dir)
-from .console import (GATE_EXITS, err, json_alone_on_stdout, names_known, progress, progress_done, show,
-                      target_by_name, verdict, write_json)
+from .console import (GATE_EXITS, err, json_alone_on_stdout, law_progress, names_known, print_summary, print_table,
+                      progress, show, target_by_name, verdict, write_json)
 
 
 # --- spec -------------------------------------------------------------------------------------
@@ -103,18 +103,19 @@ def cmd_spec_coverage(args) -> int:
 
     ids = set(args.id) if args.id else None
 
-    def progress(i, n, name):
-        if not args.quiet:
-            err(f"[{i + 1:3}/{n}] planted bug {name}")
-
     not_run: dict = {}
-    rows = coverage(ids, run_planted=not args.declared, progress=progress, not_run=not_run)
+    with progress(None, "spec coverage", "planted bugs", quiet=args.quiet or args.declared) as bar:
+        rows = coverage(ids, run_planted=not args.declared, not_run=not_run,
+                        progress=lambda i, n, name: bar.update(done=i, total=n, at=name))
+        bar.update(done=bar.total, at=None)
     lone = uncaught_laws(rows) if not args.declared else []
     write_json(args.json, rows)
-    print(f"{'id':28} {'impl':5} {'laws':>4} {'planted caught':>14}  errata")
-    for r in rows:
-        print(f"{r['id']:28} {'yes' if r['impl'] else 'NO':5} {len(r['properties']):4} "
-              f"{len(r['planted']):14}  {', '.join(r['errata'])}")
+    cells = [[r["id"], "yes" if r["impl"] else "NO", str(len(r["properties"])), str(len(r["planted"])),
+              ", ".join(r["errata"])] for r in rows]
+    print_table(["id", "impl", "laws", "planted caught", "errata"], cells, "\n".join(
+        [f"{'id':28} {'impl':5} {'laws':>4} {'planted caught':>14}  errata"]
+        + [f"{c[0]:28} {c[1]:5} {c[2]:>4} {c[3]:>14}  {c[4]}" for c in cells]),
+        right=(2, 3), style=lambda c: "bold red" if c == "NO" else None)
     missing = [r["id"] for r in rows if not (r["impl"] and r["properties"] and r["planted"])]
     if missing:
         print("\nincomplete (no impl, no law or no caught planted bug): " + ", ".join(missing))
@@ -180,7 +181,7 @@ def cmd_run(args) -> int:
     from cgconform.properties import DTYPES, LawResult, all_laws
 
     from .check import check_with_variants
-    from .report import summary_markdown, summary_table
+    from .report import summary_markdown
     from .targets import target_names
 
     names = args.target or target_names()
@@ -188,29 +189,16 @@ def cmd_run(args) -> int:
         names = (args.target or []) + [f"impl-{b}" for b in args.backend]
     laws = [l for l in all_laws() if not args.id or any(i in args.id for i in l.ids)]
     t0 = time.time()
-    state = {}
     lock = threading.Lock()
-    tty = sys.stderr.isatty() and not args.quiet
-
-    def show():
-        line = "  ".join(f"{n}: {i}/{k}" for n, (i, k) in sorted(state.items()))
-        print(f"\r[{time.time() - t0:5.0f}s] {line}"[:160].ljust(160), end="", file=sys.stderr, flush=True)
 
     def one(name):
-        def progress(i, n, law, dtype):
-            with lock:
-                state[name] = (i + 1, n)
-                if tty:
-                    show()
-
         t1 = time.time()
-        # the target, then each of its API variants as a target of its own, "name[variant]"
-        reps = check_with_variants(name, laws, DTYPES, args.profile, args.seed, None, progress,
-                                   variants=not args.no_variants)
+        # the target, then each of its API variants as a target of its own, "name[variant]"; a bar
+        # of its own under the run's while it runs
+        with overall.task(name, unit="law runs") as bar:
+            reps = check_with_variants(name, laws, DTYPES, args.profile, args.seed, None, law_progress(bar),
+                                       variants=not args.no_variants)
         with lock:
-            state.pop(name, None)
-            if tty:
-                print("\r" + " " * 160 + "\r", end="", file=sys.stderr)
             if not args.quiet:
                 for _, rep in reps:
                     if rep.status != "checked":
@@ -219,13 +207,15 @@ def cmd_run(args) -> int:
                         bad = sum(r["status"] in ("fail", "error") for r in rep.results)
                         err(f"{rep.name:17} {rep.version:12} {len(rep.results):4} law runs, {bad:3} failing, "
                              f"{time.time() - t1:6.1f}s")
+            overall.advance(1)
         return reps
 
     # the longest first (jax's eager dispatch makes its targets the slowest), so that the two
     # workers finish together; the report keeps the order of the names
     slow = ["impl-jax", "jax-scipy", "impl-torch", "impl-numpy"]
     order = sorted(names, key=lambda n: slow.index(n) if n in slow else len(slow))
-    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
+    with progress(len(order), "run", "targets", quiet=args.quiet) as overall, \
+            ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         done = dict(zip(order, pool.map(one, order)))
     reports = [rep for n in names for _, rep in done[n]]
     checked = [r for r in reports if r.status == "checked"]
@@ -236,7 +226,7 @@ def cmd_run(args) -> int:
             self.name, self.version, self.flushes_subnormals = rep.name, rep.version, False
 
     cols = [_T(r) for r in checked]
-    print(summary_table(results, cols, merge=True, list_failures=False))
+    print_summary(results, cols, merge=True, list_failures=False)
     report = {"profile": args.profile, "seed": args.seed, "seconds": round(time.time() - t0, 1),
               "targets": [r.to_json() for r in reports]}
     out = Path(args.report)
@@ -244,11 +234,31 @@ def cmd_run(args) -> int:
     (out / "run.json").write_text(json.dumps(report, indent=1))
     (out / "run.md").write_text(summary_markdown(results, cols, report, merge=True))
     err(f"report: {out / 'run.md'}, {out / 'run.json'} ({report['seconds']} s)")
+    from .html_report import write_run_report
+
+    write_run_report(report, out)  # index.html and its plots (crosscheck/html_report.py)
     impl_bad = any(r.status in ("fail", "error") for r in results if r.target.startswith("impl-"))
     suite_bad = any(r.status == "error" and r.message.startswith("the law raised") for r in results)
     # the run is a survey: other libraries' findings are its output, not its failure; impl failing
     # any law, a law's own code failing on any target, or a target that cannot run at all, is
     return EXIT_VIOLATION if impl_bad or suite_bad or any(r.status == "error" for r in reports) else EXIT_OK
+
+
+def cmd_report(args) -> int:
+    """index.html and PNG plots of results JSON files (crosscheck/html_report.py)."""
+    from .html_report import NothingToReport, load, write_report
+
+    if not args.results:
+        err("cgconform report: no results file given (the JSON of `cgconform check --json` or `cgconform run`)")
+        return EXIT_USAGE
+    docs = load(args.results)  # a file that is not results JSON: InputFileError, exit 2 (main)
+    try:
+        path = write_report(docs, args.out)
+    except NothingToReport as e:
+        err(f"cgconform report: {e}")
+        return EXIT_USAGE
+    err(f"report: {path}")
+    return EXIT_OK
 
 
 def cmd_check(args) -> int:
@@ -265,11 +275,11 @@ def cmd_check(args) -> int:
     laws = [l for l in all_laws() if not args.id or any(i in args.id for i in l.ids)]
     reports, stale = [], []
     for name in args.target:
-        t0 = time.time()
-        # the target, then (--variants) each of its API variants as a target of its own, "name[variant]"
-        reps = check_with_variants(name, laws, args.dtype or DTYPES, args.profile, args.seed, args.timeout,
-                                   progress(args, name), variants=args.variants)
-        progress_done(args)
+        # the target, then (--variants) each of its API variants as a target of its own, "name[variant]";
+        # the bar's last line says how long it took
+        with progress(None, name, "law runs", quiet=args.quiet) as bar:
+            reps = check_with_variants(name, laws, args.dtype or DTYPES, args.profile, args.seed, args.timeout,
+                                       law_progress(bar), variants=args.variants)
         for given, rep in reps:
             reports.append(rep)
             st, note = K.apply(rep.results, known, (given, rep.name), vectors=False)
@@ -279,8 +289,6 @@ def cmd_check(args) -> int:
             if rep.status == "checked" and not args.quiet:
                 n_bad = sum(r["status"] in ("fail", "error") for r in rep.results)
                 err(f"{rep.name} {rep.version}: {len(rep.results)} law runs, {n_bad} failing")
-        if not args.quiet:
-            err(f"{name}: {time.time() - t0:.1f}s")
     show(reports, stale, args.known, "law runs")
     data = {"profile": args.profile, "seed": args.seed, "targets": [r.to_json() for r in reports]}
     if args.known:
@@ -421,7 +429,7 @@ def parser() -> argparse.ArgumentParser:
     run.add_argument("--target", action="append", help="only this target (repeatable; default: every one known)")
     run.add_argument("--jobs", type=int, default=2, help="targets checked at once (default 2)")
     run.add_argument("--backend", action="append", choices=["numpy", "jax", "torch"])
-    run.add_argument("--report", default="report", help="folder for run.md and run.json")
+    run.add_argument("--report", default="report", help="folder for run.md, run.json and the HTML report (index.html)")
     run.add_argument("--no-variants", action="store_true",
                      help="only the targets themselves, not their API variants (name[variant])")
     run.set_defaults(fn=cmd_run)
@@ -489,6 +497,15 @@ def parser() -> argparse.ArgumentParser:
     tg.set_defaults(fn=cmd_targets)
 
     sub.add_parser("laws", help="every law").set_defaults(fn=cmd_laws)
+
+    hr = sub.add_parser("report", help="a static HTML report (index.html and PNG plots) of results JSON files",
+                        epilog="exit codes: 0 written; 2 no file, a file that is not results JSON, or nothing to "
+                               "report (no checked target with a law run)")
+    hr.add_argument("results", nargs="*", metavar="RESULTS.json",
+                    help="written by `cgconform check --json` or `cgconform run` (report/run.json)")
+    hr.add_argument("--out", default="report", metavar="DIR",
+                    help="folder for index.html and its plots (default report)")
+    hr.set_defaults(fn=cmd_report)
 
     bn = sub.add_parser("bench", parents=[as_json],
                         help="speed of impl's batched conversions as ratios to scipy's Rotation")

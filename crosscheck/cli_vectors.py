@@ -3,12 +3,11 @@ also at the top level, their old spellings)."""
 from __future__ import annotations
 
 import json
-import sys
 import time
 from pathlib import Path
 
 from .check import EXIT_OK, EXIT_USAGE, EXIT_VIOLATION
-from .console import err, names_known, progress, progress_done, show, verdict, write_json
+from .console import err, law_progress, names_known, progress, show, verdict, write_json
 
 # --- vectors, record, diff -------------------------------------------------------------------------
 
@@ -34,22 +33,18 @@ def cmd_vectors_export(args) -> int:
 
     out = Path(args.out) if args.out else default_vectors_dir()
     t0 = time.time()
-
-    def progress(i, n, fid):
-        if not args.quiet and sys.stderr.isatty():
-            print(f"\r{i + 1}/{n} {fid}"[:100].ljust(100), end="", file=sys.stderr, flush=True)
-
     from .lint import LintError
 
-    try:
-        paths = V.export(out, args.id, progress, memo_dir=args.memo)
-    except LintError as e:
-        if not args.quiet and sys.stderr.isatty():
-            print("\r" + " " * 100 + "\r", end="", file=sys.stderr)
-        print(f"error: {e}\n(the files are written, to be read; the export failed)", file=sys.stderr)
+    failed = None
+    with progress(None, "vectors export", "IDs", quiet=args.quiet) as bar:
+        try:
+            paths = V.export(out, args.id, lambda i, n, fid: bar.update(done=i, total=n, at=fid), memo_dir=args.memo)
+        except LintError as e:  # raised once every file is written
+            failed = e
+        bar.update(done=bar.total, at=None)
+    if failed:
+        err(f"error: {failed}\n(the files are written, to be read; the export failed)")
         return EXIT_VIOLATION
-    if not args.quiet and sys.stderr.isatty():
-        print("\r" + " " * 100 + "\r", end="", file=sys.stderr)
     n = sum(json.loads(p.read_text())["numberOfTests"] for p in paths)
     print(f"wrote {len(paths)} vectors files ({n} tests) and schema.json to {out} in {time.time() - t0:.0f}s")
     if V.LINT_KNOWN:
@@ -75,9 +70,9 @@ def cmd_vectors_check(args) -> int:
     reports, stale = [], []
     for name in args.target:
         t0 = time.time()
-        rep = check_vectors(name, docs, args.dtype or V.DTYPES, set(args.tc) if args.tc else None, args.timeout,
-                            progress=progress(args, name))
-        progress_done(args)
+        with progress(None, name, "groups", quiet=args.quiet) as bar:
+            rep = check_vectors(name, docs, args.dtype or V.DTYPES, set(args.tc) if args.tc else None, args.timeout,
+                                progress=law_progress(bar))
         reports.append(rep)
         if rep.status != "checked":
             continue
@@ -107,8 +102,8 @@ def _recorded(cmd, args, docs, judged=True):
     from .check import check_vectors, unchecked
 
     outcomes: dict = {}
-    rep = check_vectors(args.target, docs, V.DTYPES, None, args.timeout, outcomes, progress(args, args.target))
-    progress_done(args)
+    with progress(None, args.target, "groups", quiet=getattr(args, "quiet", False)) as bar:
+        rep = check_vectors(args.target, docs, V.DTYPES, None, args.timeout, outcomes, law_progress(bar))
     problems = unchecked([rep], "groups") if judged or rep.status != "checked" else []
     for why in problems:
         err(f"cgconform {cmd}: {why}")

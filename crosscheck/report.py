@@ -43,18 +43,15 @@ def _label(n, d):
     return n.replace("impl-", "") + ("" if d is None else " " + d.replace("float", "f"))
 
 
-def summary_table(results, targets, merge=False, list_failures=True) -> str:
-    """The terminal table: spec ID x target (x dtype unless ``merge``)."""
+def summary_parts(results, targets, merge=False, list_failures=True):
+    """(column labels, rows [spec ID, cell, ...], the lines under the table): what summary_table lays
+    out as text and a terminal draws as a table (crosscheck.console.print_summary)."""
     ids, cols, cells = _grid(results, targets, merge)
     labels = [_label(n, d) for n, d in cols]
-    w = max([14] + [len(l) + 2 for l in labels])
-    head = f"{'spec ID':28}" + "".join(f"{l:>{w}}" for l in labels)
-    lines = [head, "-" * len(head)]
-    for i in ids:
-        lines.append(f"{i:28}" + "".join(f"{_fmt(cells[(i, n, d)]):>{w}}" for n, d in cols))
+    rows = [[i] + [_fmt(cells[(i, n, d)]) for n, d in cols] for i in ids]
     fails = [r for r in results if r.status in ("fail", "error")]
-    lines += ["", "cells: pass/FAIL and the worst error seen, in units of the spec's bound (<= 1 passes)"
-              + ("; both dtypes in one cell" if merge else "")]
+    lines = ["", "cells: pass/FAIL and the worst error seen, in units of the spec's bound (<= 1 passes)"
+             + ("; both dtypes in one cell" if merge else "")]
     if fails and not list_failures:
         per = defaultdict(int)
         for r in fails:
@@ -70,7 +67,16 @@ def summary_table(results, targets, merge=False, list_failures=True) -> str:
     else:
         n = sum(r.status == "pass" for r in results)
         lines += ["", f"all {n} law runs pass" if n else "nothing judged: every law run skipped"]
-    return "\n".join(lines)
+    return labels, rows, lines
+
+
+def summary_table(results, targets, merge=False, list_failures=True) -> str:
+    """The table as text: spec ID x target (x dtype unless ``merge``)."""
+    labels, rows, notes = summary_parts(results, targets, merge, list_failures)
+    w = max([14] + [len(l) + 2 for l in labels])
+    head = f"{'spec ID':28}" + "".join(f"{l:>{w}}" for l in labels)
+    lines = [head, "-" * len(head)] + [f"{r[0]:28}" + "".join(f"{c:>{w}}" for c in r[1:]) for r in rows]
+    return "\n".join(lines + notes)
 
 
 def summary_markdown(results, targets, report, merge=False) -> str:

@@ -12,6 +12,7 @@ from hypothesis import HealthCheck, Phase, Verbosity, given, reject, seed as hse
 from .accuracy import skip_if_flushed
 from .law import BEHAVIOUR, SEVERITIES, Measured, severity_rank, worse_key
 from .law import Law, NotJudged, OutOfDomain, Violation
+from .singular import sampler
 from .target import Target, TargetError, Unsupported
 
 def _no_local_constants() -> None:
@@ -63,11 +64,16 @@ class LawResult:
     severity: str = ""  # of the worst case (properties.law.SEVERITIES); "" for a skip or an error
     failures: int = 0  # cases that failed, of ``examples``
     worst_case: dict | None = None  # the worst case as run: {"inputs", "message", "replay"}
+    # an accuracy law's (distance to the ID's singular point, ratio, ulps, bound in ulps) sample
+    # (properties.singular); None for the others, and then not in the JSON
+    accuracy_profile: dict | None = None
 
     def to_json(self) -> dict:
         """As in `cgconform check --json`: ``worst`` and ``bound`` in the spec's metric (the error
         and the bound at the worst case), ``ratio`` = worst / bound."""
         d = dict(self.__dict__)
+        if d.get("accuracy_profile") is None:
+            d.pop("accuracy_profile", None)
         d["ids"] = list(self.ids)
         r = self.worst
         d["ratio"] = _num(float(r)) if r is not None else None
@@ -226,6 +232,7 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
     state = {"worst": None, "n": 0, "fail": None, "failures": 0, "flushed": 0, "error": None, "unsupported": 0,
              "not_judged": 0, "shrunk": None}
     first_only = not shrink
+    sample = sampler(law, dtype)  # read only: the cases' distances and ratios, for the report
 
     def judge(case):
         """(ratio, finding): finding = (severity, ratio, message) for a failing case, else None.
@@ -257,6 +264,8 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
             state["worst"] = r if state["worst"] is None else max(state["worst"], r)
         if generated:
             _climb(finding[1] if finding else r, finding is not None)
+        if sample is not None:
+            sample.add(case, finding[1] if finding else r)
         if finding is not None:
             state["failures"] += 1
             if state["fail"] is None or worse_key(*finding[:2]) > worse_key(*state["fail"][1][:2]):
@@ -298,6 +307,7 @@ def run_law(law: Law, target: Target, dtype: str, profile: str = "default", seed
             return res
     res.behaviour = _behaviour()
     res.examples = state["n"]
+    res.accuracy_profile = sample.to_json() if sample is not None else None
     if state["fail"] is not None:
         case, (severity, ratio, msg), generated = state["fail"]
         res.status, res.severity, res.failures = "fail", severity, state["failures"]
