@@ -7,12 +7,14 @@ The vectors: the committed vectors/ folder.
 from __future__ import annotations
 
 import json
-import os
-import shutil
 import subprocess
 from pathlib import Path
 
 import pytest
+
+from .node_consumers import Consumer
+from .node_consumers import group as _group
+from .node_consumers import vectors as _vectors
 
 ROOT = Path(__file__).resolve().parents[1]
 HERE = ROOT / "crosscheck" / "glmatrix"
@@ -65,35 +67,8 @@ BUGS = {
 }
 
 
-def _vectors() -> Path:
-    return ROOT / "vectors"
-
-
-def _node() -> str:
-    node = shutil.which("node")
-    if node is None:
-        pytest.fail("node is not on PATH: install Node.js 20 and run `make setup` (it installs crosscheck/glmatrix)")
-    if not (HERE / "node_modules" / "gl-matrix" / "package.json").is_file():
-        pytest.fail("crosscheck/glmatrix/node_modules is missing: run `make setup` (npm ci in crosscheck/glmatrix)")
-    return node
-
-
-def _run(*args, env=None):
-    return subprocess.run([_node(), str(CHECK), *map(str, args)], capture_output=True, text=True, timeout=300,
-                          env={**os.environ, **(env or {})})
-
-
-def _check(tmp_path, *args, env=None, name="out.json"):
-    vec = _vectors()
-    if not vec.is_dir():
-        pytest.fail(f"no vectors folder at {vec} (cgconform vectors export writes it)")
-    out = tmp_path / name
-    p = _run("--vectors", vec, "--json", out, *args, env=env)
-    return p, (json.loads(out.read_text()) if out.exists() else None)
-
-
-def _group(doc, law, dtype):
-    return next(r for r in doc["results"] if r["law"] == law and r["dtype"] == dtype)
+CONSUMER = Consumer("glmatrix", "gl-matrix")
+_node, _run, _check = CONSUMER.node, CONSUMER.run, CONSUMER.check_vectors
 
 
 @pytest.fixture(scope="module")
