@@ -106,8 +106,9 @@ def eager_jax():
 
 
 def jit_matches_eager() -> bool:
-    """Does jax.jit give eager jax's bits here, i.e. not fuse a * b + c into an FMA? (Compared on
-    values where the fused and the two-step results differ, in a vector long enough for SIMD.)"""
+    """Does jax.jit give eager jax's bits here: no a * b + c fused into an FMA, no 0.5 a + 0.5 b
+    factored? (Compared on values where the rewritten and the plain results differ, in a vector
+    long enough for SIMD.)"""
     if not _JIT_EXACT:
         import jax
         import jax.numpy as jnp
@@ -115,7 +116,10 @@ def jit_matches_eager() -> bool:
         a = jnp.asarray([1.0 + 2.0 ** -12] * 16, dtype=jnp.float32)  # a * a has a 2^-24 the product drops
         c = -(a * a)
         fused = jax.jit(lambda a, c: a * a + c)(a, c)
-        _JIT_EXACT.append(bool(jnp.all(fused == a * a + c)))
+        # the algebraic simplifier's (a + b) 0.5 for 0.5 a + 0.5 b overflows at the largest float
+        big = jnp.full((16,), jnp.finfo(jnp.float32).max, dtype=jnp.float32)
+        halves = jax.jit(lambda a, b: 0.5 * a + 0.5 * b)(big, big)
+        _JIT_EXACT.append(bool(jnp.all(fused == a * a + c)) and bool(jnp.all(halves == 0.5 * big + 0.5 * big)))
     return _JIT_EXACT[0]
 
 
@@ -143,6 +147,10 @@ def _compiled_call(formula_id: str, fn, bound: dict):
             out = jitted(arrays)
         except jax.errors.JAXTypeError:  # a value read in Python: this formula stays eager
             _EAGER_ONLY.add(formula_id)
+            return _finite_inputs(formula_id, bound, fn(**bound))
+        except DomainError:
+            # raised while tracing (a shape, a sequence), where eager code may first have raised a
+            # check that is only recorded here: eager says which
             return _finite_inputs(formula_id, bound, fn(**bound))
         _COMPILED[key] = entry = (jitted, checks)
     else:
@@ -305,7 +313,7 @@ def reject(xp, bad, result, name: str, rule: str):
 
 def refuse(xp, bad, name: str, rule: str) -> None:
     """DomainError(name, rule) if any of ``bad``: at once when eager; after the call when compiled
-    for an eager caller (impl.compiled records it); never under tracing, where the caller answers
+    for an eager caller (_compiled_call records it); never under tracing, where the caller answers
     NaN (or False) instead."""
     sink = _DEFERRED.get()
     if sink is not None:
@@ -315,7 +323,7 @@ def refuse(xp, bad, name: str, rule: str) -> None:
 
 
 # the checks of a function being compiled for an eager caller: (any bad, argument, rule), in the
-# order the eager function would raise them (impl.compiled)
+# order the eager function would raise them (_compiled_call)
 _DEFERRED: contextvars.ContextVar = contextvars.ContextVar("cgconform_deferred_checks", default=None)
 
 

@@ -1,6 +1,6 @@
 """How far a case lies from its spec ID's singular point (the rotation angle's 0 and pi, the gimbal
 lock, q1 = +-q2, ...), for the accuracy profiles of `cgconform report`: the runner keeps, per
-accuracy-law run, a small sample of (distance, error) points (LawResult.profile).
+accuracy-law run, a small sample of (distance, error) points (LawResult.accuracy_profile).
 
 Read only: the distances are computed in float64 from the case's inputs, never change a case, a
 draw or a verdict, and a case whose distance cannot be computed is left out of the sample. They go

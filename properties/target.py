@@ -175,8 +175,7 @@ def backend_vjp(backend: str, fn: Callable, inputs: dict, weights) -> dict:
     if backend == "jax":
         mod = backend_module("jax")
         args = [mod.asarray(np.asarray(inputs[n])) for n in names]
-        weights = np.asarray(weights, dtype=np.result_type(*(a.dtype for a in args)))  # the output's dtype
-        grads = _jax_vjp(fn, names, fixed, args)(args, weights)
+        grads = _jax_vjp(fn, names, fixed, args)(args, np.asarray(weights, dtype=np.float64))
         return {n: np.asarray(g) for n, g in zip(names, grads)}
     if backend == "torch":
         torch = backend_module("torch")
@@ -201,14 +200,27 @@ def _jax_vjp(fn, names, fixed, args):
 
     def pulled(args, weights):
         out, pull = jax.vjp(lambda *a: fn(**dict(zip(names, a)), **fixed), *args)
-        return pull(weights.reshape(out.shape))
+        # the output's dtype, which may differ from the inputs' (jaxlie's apply is float64 on float32)
+        return pull(weights.astype(out.dtype).reshape(out.shape))
+
+    def eager(args, weights):
+        return pulled(args, jax.numpy.asarray(weights))
 
     if not jit_matches_eager():
-        return lambda args, weights: pulled(args, jax.numpy.asarray(weights))
+        return eager
     key = (fn, tuple(names), tuple(sorted(fixed.items())), tuple((a.shape, a.dtype) for a in args))
     if key not in _VJPS:
         _VJPS[key] = jax.jit(pulled)
-    return _VJPS[key]
+    jitted = _VJPS[key]
+
+    def compiled(args, weights):
+        try:
+            return jitted(args, weights)
+        except jax.errors.JAXTypeError:  # a library's op that reads a value in Python: eager vjp
+            _VJPS[key] = eager
+            return eager(args, weights)
+
+    return compiled
 
 
 def probe_flush(backend: str) -> bool:

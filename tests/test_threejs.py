@@ -291,3 +291,11 @@ def test_usage_errors_exit_2(tmp_path):
     assert _run("--vectors", bad).returncode == 2
     assert _run("--vectors", _vectors(), "--known", tmp_path / "missing.json").returncode == 2
     assert _run("--vectors", _vectors(), "--ops", tmp_path / "missing.mjs").returncode == 2
+
+
+def test_a_run_that_judged_nothing_exits_2(tmp_path):
+    """No vectors files, an --id without a file, or only IDs the library lacks: nothing was checked."""
+    assert _run("--vectors", tmp_path).returncode == 2
+    assert _run("--vectors", _vectors(), "--id", "no.such_id").returncode == 2
+    assert _run("--vectors", _vectors(), "--id", "rotvec.to_quat").returncode == 2
+    assert _run("--vectors", _vectors(), "--id", "quat.mul").returncode in (0, 1)

@@ -4,7 +4,7 @@
 //   build/check-planted ... --plant NAME      (the planted mapping bugs, for tests/test_cpp.py)
 //
 // The judging rules are those of crosscheck/vectors_judge.py (`judge`, `run_test`) and
-// crosscheck/glmatrix/check.mjs, written again here; nothing is recomputed from the spec, every
+// crosscheck/js/vectors.mjs (the JavaScript consumers'), written again here; nothing is recomputed from the spec, every
 // verdict is the file's own tolerance against the library's answer. The mapping of each spec ID to
 // the library is in ops_eigen.cpp / ops_glm.cpp, where all conventions are converted.
 // Exit: 0 nothing fails (known deviations excepted), 1 something fails, 2 usage error, a vectors

@@ -357,9 +357,11 @@ export async function main(target) {
 
   const files = fs.readdirSync(args.vectors).filter((f) => f.endsWith('.json') && f !== 'schema.json').sort();
   const results = [];
+  const docs = [];  // the spec IDs of the vectors files read
   for (const f of files) {
     const doc = readJson(path.join(args.vectors, f), 'vectors file');
     if (doc.schema !== 'cgconform-vectors') continue;
+    docs.push(doc.specId);
     // version 2 added the rules beside the tolerance (traceTolerance): a file of another version may mean otherwise
     if (doc.schemaVersion !== SCHEMA_VERSION) usage(`${f}: schemaVersion ${doc.schemaVersion}: this check reads version ${SCHEMA_VERSION} only`);
     if (args.ids.length && !args.ids.includes(doc.specId)) continue;
@@ -416,5 +418,16 @@ export async function main(target) {
     };
     fs.writeFileSync(args.json, JSON.stringify(out, null, 1) + '\n');
   }
+  // a check that judged nothing is not a pass (as `cgconform vectors check` and crosscheck/cpp exit)
+  const seen = new Set(docs);
+  const unknown = args.ids.filter((id) => !seen.has(id));
+  if (!docs.length) nothingJudged(`no vectors files in ${args.vectors}`);
+  if (unknown.length) nothingJudged(`no vectors file for --id ${unknown.join(', ')}`);
+  if (!results.some((r) => r.examples > 0)) nothingJudged(`${target.name} judged no test (every group skipped)`);
   process.exit(n.fail ? 1 : 0);
+}
+
+function nothingJudged(why) {
+  console.error(`check.mjs: ${why}: nothing was checked (exit 2)`);
+  process.exit(2);
 }
