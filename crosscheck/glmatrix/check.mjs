@@ -8,7 +8,7 @@
 // [w, x, y, z], matrices as nested row-major lists for column vectors, radians); the conversion to
 // and from gl-matrix's conventions (quaternions [x, y, z, w], column-major flat matrices, degrees in
 // quat.fromEuler) happens inside each entry and nowhere else. --ops replaces entries (planted bugs).
-// Exit: 0 nothing fails (known deviations excepted), 1 something fails, 2 usage error.
+// Exit: 0 nothing fails (known deviations excepted), 1 something fails, 2 usage error or nothing judged.
 
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';

@@ -5,7 +5,7 @@
 //
 //   node check.mjs --vectors DIR [--json OUT] [--known FILE] [--ops MODULE.mjs] [--id ID ...]
 //
-// Exit: 0 nothing fails (known deviations excepted), 1 something fails, 2 usage error.
+// Exit: 0 nothing fails (known deviations excepted), 1 something fails, 2 usage error or nothing judged.
 
 import fs from 'node:fs';
 import path from 'node:path';

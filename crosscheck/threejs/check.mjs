@@ -9,7 +9,7 @@
 // spec's names); the conversion to and from three's conventions (Quaternion(x, y, z, w), column-major
 // Matrix4.elements, Euler orders, degrees in PerspectiveCamera) happens inside each entry and nowhere
 // else. --ops replaces entries (planted bugs).
-// Exit: 0 nothing fails (known deviations excepted), 1 something fails, 2 usage error.
+// Exit: 0 nothing fails (known deviations excepted), 1 something fails, 2 usage error or nothing judged.
 
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
