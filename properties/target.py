@@ -3,6 +3,7 @@ edge (it converts to its own library, and to its own conventions, inside ``call`
 from __future__ import annotations
 
 import importlib
+import importlib.util
 import os
 import platform
 import shlex
@@ -113,6 +114,7 @@ def backend_module(backend: str):
         import jax
 
         jax.config.update("jax_enable_x64", True)  # float64 is asked for; float32 stays float32
+        _compilation_cache(jax)
         import jax.numpy as jnp
 
         return jnp
@@ -130,6 +132,27 @@ def backend_module(backend: str):
 # changes no result).
 SUITE_XLA_FLAGS = ("--xla_cpu_max_isa=AVX", "--xla_disable_hlo_passes=algsimp", "--xla_allow_excess_precision=false",
                    "--xla_backend_optimization_level=0", "--xla_llvm_disable_expensive_passes=true")
+
+
+def _compilation_cache(jax) -> None:
+    """jax's persistent compilation cache, shared by the processes of a run and kept for the next:
+    impl compiles each call once per shape on jax, and compiling is most of what is left of its
+    time. CGCONFORM_JAX_CACHE names the folder (empty: none); by default ~/.cache/cgconform/jax.
+    The cache is keyed by the program, jaxlib's version and the XLA flags, so a hit is the same
+    binary a compilation would give."""
+    if jax.config.jax_compilation_cache_dir is not None:
+        return  # the caller's own
+    folder = os.environ.get("CGCONFORM_JAX_CACHE")
+    if folder is None:
+        folder = os.path.join(os.path.expanduser("~"), ".cache", "cgconform", "jax")
+    if folder:
+        jax.config.update("jax_compilation_cache_dir", folder)
+        jax.config.update("jax_persistent_cache_min_compile_time_secs", 0.0)
+        if importlib.util.find_spec("filelock") is not None:
+            # a size limit makes jax lock the folder on every read and write: the processes of a
+            # run write it at once (without one a reader may see a half-written entry, which jax
+            # only warns of and compiles again)
+            jax.config.update("jax_compilation_cache_max_size", 2 ** 30)
 
 
 def set_suite_xla_flags() -> None:
