@@ -80,18 +80,11 @@ def grid(results) -> dict:
     """(spec ID, column label) -> [status, worst ratio] over both dtypes, by run.md's rule
     (crosscheck.report): FAIL if a law run failed or errored, else known if one is a known
     deviation, else pass if one passed, else skip; the worst is the largest ratio of them all."""
+    from .report import merge_into
+
     cells: dict = {}
     for label, r in results:
-        cell = cells.setdefault((r["ids"][0], label), ["skip", None])
-        if r["status"] in ("fail", "error"):
-            cell[0] = "FAIL"
-        elif r["status"] == "known" and cell[0] in ("skip", "pass"):
-            cell[0] = "known"
-        elif r["status"] == "pass" and cell[0] == "skip":
-            cell[0] = "pass"
-        ratio = _f(r.get("ratio"))
-        if ratio is not None:
-            cell[1] = ratio if cell[1] is None else max(cell[1], ratio)
+        merge_into(cells.setdefault((r["ids"][0], label), ["skip", None]), r["status"], _f(r.get("ratio")))
     return cells
 
 

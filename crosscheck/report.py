@@ -5,21 +5,25 @@ import math
 from collections import defaultdict
 
 
+def merge_into(cell: list, status: str, worst) -> None:
+    """One law run into a cell [status, worst ratio]: FAIL if a run failed or errored, else known
+    if one is a known deviation, else pass if one passed, else skip; the worst is the largest."""
+    if status in ("fail", "error"):
+        cell[0] = "FAIL"
+    elif status == "known" and cell[0] in ("skip", "pass"):
+        cell[0] = "known"
+    elif status == "pass" and cell[0] == "skip":
+        cell[0] = "pass"
+    if worst is not None:
+        cell[1] = worst if cell[1] is None else max(cell[1], worst)
+
+
 def _cells(results, merge=False):
     """(id, target, dtype) -> (status, worst ratio over its accuracy-type laws); with ``merge``,
     both dtypes in one cell (dtype None)."""
     cells = defaultdict(lambda: ["skip", None])
     for r in results:
-        key = (r.ids[0], r.target, None if merge else r.dtype)
-        cell = cells[key]
-        if r.status in ("fail", "error"):
-            cell[0] = "FAIL"
-        elif r.status == "known" and cell[0] in ("skip", "pass"):
-            cell[0] = "known"
-        elif r.status == "pass" and cell[0] == "skip":
-            cell[0] = "pass"
-        if r.worst is not None:
-            cell[1] = r.worst if cell[1] is None else max(cell[1], r.worst)
+        merge_into(cells[(r.ids[0], r.target, None if merge else r.dtype)], r.status, r.worst)
     return cells
 
 

@@ -38,12 +38,7 @@ function within(h, w, b) {
 const ratio = (h, w, b) => (Number.isFinite(h) ? Math.abs(h - w) / b : (h === w ? 0 : Infinity));
 
 // sqrt(x^2 + y^2 + z^2) - 1, the squares summed in double-double (Dekker), for unit-axis
-function unitError(v) {
-  const split = (a) => { const c = 134217729 * a; const hi = c - (c - a); return [hi, a - hi]; };
-  const twoProd = (a, b) => {
-    const p = a * b; const [ah, al] = split(a); const [bh, bl] = split(b);
-    return [p, ((ah * bh - p) + ah * bl + al * bh) + al * bl];
-  };
+function unitError(v) {  // (split and twoProd: the double-double helpers below)
   let hi = 0, lo = 0;
   for (const x of v) {
     const [p, pe] = twoProd(x, x);
