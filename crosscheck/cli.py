@@ -273,6 +273,13 @@ def cmd_check(args) -> int:
 
     known = K.load(args.known) if args.known else None  # a malformed file: InputFileError, exit 2 (main)
     laws = [l for l in all_laws() if not args.id or any(i in args.id for i in l.ids)]
+    if args.law:
+        unknown = sorted(set(args.law) - {l.name for l in all_laws()})
+        if unknown:
+            err(f"cgconform check: --law {unknown[0]}: no law has that name "
+                "(`cgconform spec show ID` lists an ID's laws)")
+            return EXIT_USAGE
+        laws = [l for l in laws if l.name in args.law]  # with --id, the laws of those IDs among them
     reports, stale = [], []
     for name in args.target:
         # the target, then (--variants) each of its API variants as a target of its own, "name[variant]";
@@ -445,6 +452,8 @@ def parser() -> argparse.ArgumentParser:
                         epilog=GATE_EXITS, formatter_class=argparse.RawDescriptionHelpFormatter)
     ck.add_argument("--timeout", type=float, default=None,
                     help="seconds per law and dtype before the target counts as hung")
+    ck.add_argument("--law", action="append", metavar="NAME",
+                    help="only this law, ID:name as `spec show` and the results name it (repeatable)")
     ck.add_argument("--variants", action="store_true",
                     help="also each API variant of each target named, judged as a target of its own, name[variant] "
                          "(the targets named alone by default; name[variant] names one)")

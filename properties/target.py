@@ -129,9 +129,11 @@ def backend_module(backend: str):
 # algebraic simplifier, which rewrites 0.5 A + 0.5 B as (A + B) 0.5 (overflowing where eager does
 # not), and without excess precision. The suite's calls are on a few elements, where compiling is
 # nearly all the cost: LLVM's optimiser is turned down (which halves it; without fast-math it
-# changes no result).
+# changes no result), and the fusions are emitted by XLA's older, plainer emitters (a compilation
+# then takes about 40% less time here; IEEE operations in the same order either way).
 SUITE_XLA_FLAGS = ("--xla_cpu_max_isa=AVX", "--xla_disable_hlo_passes=algsimp", "--xla_allow_excess_precision=false",
-                   "--xla_backend_optimization_level=0", "--xla_llvm_disable_expensive_passes=true")
+                   "--xla_backend_optimization_level=0", "--xla_llvm_disable_expensive_passes=true",
+                   "--xla_cpu_use_fusion_emitters=false")
 
 
 def _compilation_cache(jax) -> None:

@@ -12,6 +12,8 @@ import math
 
 import mpmath
 import numpy as np
+from mpmath.libmp import from_int as _from_int, from_rational as _from_rational, mpf_add as _mpf_add
+from mpmath.libmp import mpf_div as _mpf_div, mpf_mul as _mpf_mul, mpf_pos as _mpf_pos
 from mpmath.libmp import normalize as _normalize
 
 PREC_BITS = 200
@@ -65,8 +67,10 @@ def to_fraction(x) -> Fraction:
 
 
 def to_mp(x) -> mpmath.mpf:
-    if isinstance(x, Fraction):
-        return MP.mpf(x.numerator) / x.denominator
+    if isinstance(x, Fraction):  # MP.mpf(numerator) / denominator, on raw values (the same bits)
+        prec, rnd = MP._prec_rounding
+        num = _mpf_pos(_from_int(x.numerator), prec, rnd)
+        return MP.make_mpf(_mpf_div(num, _from_int(x.denominator), prec, rnd))
     return MP.mpf(x)
 
 
@@ -172,7 +176,44 @@ def vscale(s, a):
 
 
 def vdot(a, b):
-    return sum((x * y for x, y in zip(a, b)), Fraction(0))
+    return sum_of_products(a, b)
+
+
+def sum_of_products(a, b, conv=None):
+    """``sum((x * y for x, y in zip(a, b)), Fraction(0))``: the same value and type, bit for bit,
+    in about half the time where the terms are Fractions and MP's mpf (the oracles' matrix
+    products): the mpf work is done on raw values, each Fraction converted to mpf once (``conv``, a
+    dict the caller may share over a whole product) as mpmath converts it when it meets an mpf
+    (rounded at MP's precision, mpmath's default rounding). Anything else: the plain sum."""
+    mpf_t, frac = MP.mpf, Fraction
+    pairs = list(zip(a, b))
+    for x, y in pairs:
+        if (type(x) is not frac and type(x) is not mpf_t) or (type(y) is not frac and type(y) is not mpf_t):
+            return sum((x * y for x, y in pairs), Fraction(0))
+    prec, rnd = MP._prec_rounding
+    conv = {} if conv is None else conv
+
+    def raw(v):
+        if type(v) is mpf_t:
+            return v._mpf_
+        m = conv.get(v)
+        if m is None:
+            m = conv[v] = _from_rational(v.numerator, v.denominator, prec)
+        return m
+
+    total, exact = Fraction(0), True  # a Fraction until the first mpf term joins it
+    for x, y in pairs:
+        if type(x) is frac and type(y) is frac:
+            t = x * y
+            if exact:
+                total = total + t
+            else:
+                total = _mpf_add(total, raw(t), prec, rnd)
+        else:
+            t = _mpf_mul(raw(x), raw(y), prec, rnd)
+            total = _mpf_add(raw(total) if exact else total, t, prec, rnd)
+            exact = False
+    return total if exact else MP.make_mpf(total)
 
 
 def vcross(p, q):

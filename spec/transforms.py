@@ -12,7 +12,7 @@ from __future__ import annotations
 from fractions import Fraction
 
 from . import conventions as C
-from .exact import MP, inverse, to_fraction, to_mp, unit_roundoff
+from .exact import MP, inverse, sum_of_products, to_fraction, to_mp, unit_roundoff
 from .formula import Arg, Erratum, Example, Formula, Output, Tolerance, register, require_finite
 
 SEC_HOMOG = "Transformations of a single point: homogeneous coordinates"
@@ -42,11 +42,14 @@ def identity(n=4):
 
 
 def matmul(A, B):
-    return [[sum((A[i][k] * B[k][j] for k in range(len(B))), Z) for j in range(len(B[0]))] for i in range(len(A))]
+    conv: dict = {}  # each Fraction entry converted to mpf once for the whole product
+    cols = [[B[k][j] for k in range(len(B))] for j in range(len(B[0]))]
+    return [[sum_of_products(row, col, conv) for col in cols] for row in A]
 
 
 def matvec(M, p):
-    return [sum((m * x for m, x in zip(row, p)), Z) for row in M]
+    conv: dict = {}
+    return [sum_of_products(row, p, conv) for row in M]
 
 
 def absmat(A):

@@ -66,16 +66,19 @@ def test_adapter_check_json_and_exit_code(tmp_path, described, name):
 
 @pytest.mark.parametrize("planted", PLANTED, ids=lambda c: c.__name__)
 def test_planted_adapter_is_caught(tmp_path, planted):
-    code, t = check_json(tmp_path, f"tests.targets.planted_adapters:{planted.__name__}", planted.breaks)
-    assert code == 1
-    (x,) = [x for x in t["results"] if x["law"] == planted.catches]
-    assert x["status"] == "fail", x
+    # the law that catches it, on the planted adapter and on the same adapter without the bug, in one run
+    out = tmp_path / "r.json"
+    r = cli("check", "--target", f"tests.targets.planted_adapters:{planted.__name__}", "--target", "scipy",
+            "--law", planted.catches, "--profile", "quick", "--dtype", "float64", "--json", str(out), "--quiet")
+    assert r.returncode == 1, r.stdout + r.stderr
+    bad, right = json.loads(out.read_text())["targets"]
+    (x,) = bad["results"]
+    assert x["law"] == planted.catches and x["status"] == "fail", x
     assert x["replay"] and x["counterexample"]
     replay = cli(*x["replay"].split(" ", 1)[1].split(" ", 4)[:4], "--case", json.dumps(x["counterexample"]))
     assert replay.returncode == 1, replay.stdout + replay.stderr  # the failure reproduces alone
-    _, right = check_json(tmp_path, "scipy", planted.breaks)
-    (ok,) = [r for r in right["results"] if r["law"] == planted.catches]
-    assert ok["status"] == "pass", ok  # the same adapter without the bug passes that law
+    (ok,) = right["results"]
+    assert ok["law"] == planted.catches and ok["status"] == "pass", ok  # the adapter without the bug passes it
 
 
 def test_gradient_law_skips_a_target_whose_values_are_wrong():

@@ -63,7 +63,7 @@ def test_a_crash_is_an_error_with_its_input_and_the_run_goes_on(tmp_path):
 
 
 def test_a_hang_times_out_with_its_input(tmp_path):
-    r = check("--target", "tests.targets:HangOnNegative", "--id", "euclid.norm", "--profile", "quick",
+    r = check("--target", "tests.targets:HangOnNegative", "--law", "euclid.norm:accuracy", "--profile", "quick",
               "--dtype", "float64", "--timeout", "6", "--json", str(tmp_path / "r.json"))
     assert r.returncode == 1
     (t,) = json.loads((tmp_path / "r.json").read_text())["targets"]
@@ -156,3 +156,17 @@ def test_junit_holds_any_message_and_counts_each_kind():
     (failure,) = lib.iter("failure")
     assert failure.text.startswith("got <nan> & \ufffd\ufffd[31mred") and failure.text.endswith("replay: cgconform x")
     assert gone.get("errors") == "1" and next(gone.iter("error")).get("message") == "not <installed>"
+
+
+def test_law_runs_only_the_laws_named_and_an_unknown_name_is_a_usage_error(tmp_path):
+    r = check("--target", "impl-numpy", "--law", "euclid.norm:accuracy", "--law", "euclid.dot:accuracy",
+              "--profile", "quick", "--json", str(tmp_path / "r.json"))
+    assert r.returncode == 0, r.stderr
+    (t,) = json.loads((tmp_path / "r.json").read_text())["targets"]
+    assert sorted((x["law"], x["dtype"]) for x in t["results"]) == [
+        (law, d) for law in ("euclid.dot:accuracy", "euclid.norm:accuracy") for d in ("float32", "float64")]
+    r = check("--target", "impl-numpy", "--law", "euclid.norm:no_such_law")
+    assert r.returncode == 2 and "--law euclid.norm:no_such_law: no law has that name" in r.stderr, r.stderr
+    # with --id, only the laws named among that ID's: none here, so nothing was judged
+    r = check("--target", "impl-numpy", "--law", "euclid.norm:accuracy", "--id", "euclid.dot", "--profile", "quick")
+    assert r.returncode == 2 and "nothing judged" in r.stderr, r.stderr

@@ -121,3 +121,62 @@ def test_impl_on_numpy_correctly_rounded_is_impl_within_its_bound():
     assert type(namespace(r)).__name__ != "_CRNumpy"  # the block ended
     assert got32.dtype == np.float32
     assert measure(get("rotvec.to_matrix"), {"r": r}, got) <= 1
+
+
+def _mixed_entry(rng):
+    """What the oracles' matrices hold: exact 0 and 1, rationals of any size, floats read exactly,
+    and mpf of every magnitude (cos, sin, pi; the largest and smallest doubles' ranges)."""
+    from fractions import Fraction
+
+    c = rng.random()
+    if c < 0.2:
+        return Fraction(0)
+    if c < 0.3:
+        return Fraction(1) if rng.random() < 0.5 else Fraction(-1)
+    if c < 0.45:
+        return Fraction(rng.randint(-10 ** 40, 10 ** 40), rng.randint(1, 10 ** 25))
+    if c < 0.55:
+        return Fraction(rng.uniform(-1, 1) * 2.0 ** rng.randint(-1074, 1000))
+    return MP.mpf(rng.uniform(-1, 1)) * MP.pi * MP.mpf(2) ** rng.randint(-1100, 1100)
+
+
+def test_sum_of_products_is_the_plain_sum_bit_for_bit():
+    """spec.exact.sum_of_products (the oracles' matrix products and dots) works on mpmath's raw
+    values: it must give ``sum(x * y ..., Fraction(0))``'s value and type exactly, Fractions staying
+    exact until an mpf joins, each Fraction rounded as mpmath rounds it. (Converting the Fractions
+    with round-to-nearest instead of mpmath's own rounding differed on 7152 of these entries.)"""
+    from fractions import Fraction
+
+    from cgconform.spec.transforms import matmul, matvec
+
+    rng = random.Random(5)
+    for _ in range(1500):
+        n = rng.choice([2, 3, 4])
+        A = [[_mixed_entry(rng) for _ in range(n)] for _ in range(n)]
+        B = [[_mixed_entry(rng) for _ in range(n)] for _ in range(n)]
+        plain = [[sum((A[i][k] * B[k][j] for k in range(n)), Fraction(0)) for j in range(n)] for i in range(n)]
+        got = matmul(A, B)
+        assert [[(type(x), x) for x in r] for r in got] == [[(type(x), x) for x in r] for r in plain], (A, B)
+        v = [row[0] for row in B]
+        assert [(type(x), x) for x in matvec(A, v)] == [(type(x), x) for x in
+                                                        (sum((m * x for m, x in zip(r, v)), Fraction(0)) for r in A)]
+    assert X.sum_of_products([], []) == 0 and type(X.sum_of_products([], [])) is Fraction
+    assert X.sum_of_products([1.5], [2.0]) == 3.0  # not Fractions or mpf: the plain sum
+
+
+def test_to_mp_of_a_fraction_is_mpmaths_quotient():
+    """to_mp takes a Fraction as MP.mpf(numerator) / denominator, on raw values: the same bits
+    (numerators wider than MP's precision, rounded first, included)."""
+    from fractions import Fraction
+
+    rng = random.Random(8)
+    for _ in range(3000):
+        c = rng.random()
+        if c < 0.3:
+            f = Fraction(rng.uniform(-1, 1) * 2.0 ** rng.randint(-1074, 1023))
+        elif c < 0.6:
+            f = Fraction(rng.randint(-10 ** 80, 10 ** 80), rng.randint(1, 10 ** 70))
+        else:
+            f = Fraction(rng.randint(-10 ** 5, 10 ** 5), rng.randint(1, 10 ** 5))
+        got, plain = X.to_mp(f), MP.mpf(f.numerator) / f.denominator
+        assert type(got) is type(plain) and got._mpf_ == plain._mpf_, f

@@ -51,16 +51,16 @@ def test_wheel_holds_only_the_cgconform_namespace(wheel):
 
 
 def test_the_installed_wheel_runs_its_commands(wheel, tmp_path):
-    """Installed with the pinned constraints into a fresh venv (with torch, which the gradient laws'
-    planted bugs run on) and run outside the checkout, the package has what its commands use: `spec coverage` finds
-    and runs the planted bugs (complete),
+    """Installed with the pinned constraints into a fresh venv (its own dependencies only) and run
+    outside the checkout, the package has what its commands use: `spec coverage` declares every law
+    and planted bug the checkout does, and runs two IDs' planted bugs (complete),
     `vectors check` finds the vectors (its own, in site-packages), `check` runs a law; nothing
     imports the checkout or its tests."""
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, capture_output=True)
     py, cli = venv / "bin" / "python", venv / "bin" / "cgconform"
     p = subprocess.run([py, "-m", "pip", "install", "--quiet", "--disable-pip-version-check",
-                        "-c", str(ROOT / ".ci" / "constraints.txt"), f"{wheel}[torch]"],
+                        "-c", str(ROOT / ".ci" / "constraints.txt"), str(wheel)],
                        capture_output=True, text=True, timeout=1200)
     assert p.returncode == 0, p.stdout[-3000:] + p.stderr[-3000:]
     away = tmp_path / "elsewhere"
@@ -78,14 +78,23 @@ def test_the_installed_wheel_runs_its_commands(wheel, tmp_path):
     spec_file, vectors_dir, imported_tests = where.stdout.split()
     site = str(venv)
     assert spec_file.startswith(site) and vectors_dir.startswith(site) and imported_tests == "False", where.stdout
-    cov = run(cli, "spec", "coverage")
+    # every law and every planted bug is there: the installed package declares what the checkout does
+    # (test_planted.py runs them all from the checkout) ...
+    from cgconform.crosscheck.coverage import coverage
+
+    declared = run(cli, "spec", "coverage", "--declared", "--json", away / "declared.json")
+    assert declared.returncode == 0, declared.stdout[-3000:] + declared.stderr[-3000:]
+    assert json.loads((away / "declared.json").read_text()) == json.loads(json.dumps(coverage(None, run_planted=False)))
+    # ... and runs them (two IDs whose planted bugs run on numpy; torch, for the gradient laws', is an
+    # extra) and finds each caught
+    cov = run(cli, "spec", "coverage", "--id", "euclid.norm", "--id", "view.look_at")
     assert cov.returncode == 0 and "incomplete" not in cov.stdout, cov.stdout[-3000:] + cov.stderr[-3000:]
-    assert "laws no planted bug was shown to catch" not in cov.stdout, cov.stdout[-3000:]
-    vc = run(cli, "vectors", "check", "--target", "impl-numpy", "--json", away / "v.json")
+    assert "planted bugs not run" not in cov.stdout, cov.stdout[-3000:]
+    vc = run(cli, "vectors", "check", "--target", "impl-numpy", "--id", "quat.to_matrix", "--json", away / "v.json")
     assert vc.returncode == 0, vc.stdout[-3000:] + vc.stderr[-3000:]
     judged = json.loads((away / "v.json").read_text())
     assert judged["targets"][0]["results"], judged
-    ck = run(cli, "check", "--target", "impl-numpy", "--profile", "quick", "--id", "quat.to_matrix")
+    ck = run(cli, "check", "--target", "impl-numpy", "--profile", "quick", "--law", "quat.to_matrix:accuracy")
     assert ck.returncode == 0, ck.stdout[-3000:] + ck.stderr[-3000:]
 
 
