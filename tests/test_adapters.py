@@ -46,6 +46,16 @@ def test_targets_lists_every_adapter_with_version_and_conventions(described):
         assert row["version"] and row["conventions"] and row["ids"], row
 
 
+def test_targets_lists_the_variants(described):
+    # (the same `targets --json` run as above: it starts every target's worker, which takes a while)
+    pytest.importorskip("pytransform3d.batch_rotations")
+    assert "batch" in described["pytransform3d"]["variants"]
+    v = described["pytransform3d[batch]"]
+    assert v["status"] == "available" and v["variant_of"] == "pytransform3d" and "quat.to_matrix" in v["ids"]
+    names = list(described)
+    assert names.index("pytransform3d[batch]") == names.index("pytransform3d") + 1
+
+
 @pytest.mark.parametrize("name", sorted(ADAPTERS))
 def test_adapter_check_json_and_exit_code(tmp_path, described, name):
     fid = next(i for i in PROBE if i in described[name]["ids"])

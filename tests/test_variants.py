@@ -159,18 +159,6 @@ def test_pytransform3d_registers_its_batched_api():
         make_target("pytransform3d[nope]")
 
 
-def test_targets_lists_the_variants():
-    pytest.importorskip("pytransform3d.batch_rotations")
-    r = cg("targets", "--json", "-")
-    assert r.returncode == 0, r.stderr
-    rows = {x["name"]: x for x in json.loads(r.stdout)}
-    assert "batch" in rows["pytransform3d"]["variants"]
-    v = rows["pytransform3d[batch]"]
-    assert v["status"] == "available" and v["variant_of"] == "pytransform3d" and "quat.to_matrix" in v["ids"]
-    names = list(rows)
-    assert names.index("pytransform3d[batch]") == names.index("pytransform3d") + 1
-
-
 def test_scipy_registers_its_single_rotation_path():
     pytest.importorskip("scipy.spatial.transform")
     base, single = make_target("scipy"), make_target("scipy[single]")

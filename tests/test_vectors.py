@@ -261,7 +261,9 @@ def test_planted_bugs_that_an_exported_law_catches_fail_the_vectors():
         exported = {g["law"] for g in docs[p.id]["testGroups"]}
         if not exported & set(p.catches):
             continue
-        if not any(r.status == "fail" for r in V.check(planted_target(p), [docs[p.id]], p.dtypes)):
+        # the groups of the laws that catch it: those must fail (the others may or may not)
+        mine = dict(docs[p.id], testGroups=[g for g in docs[p.id]["testGroups"] if g["law"] in p.catches])
+        if not any(r.status == "fail" for r in V.check(planted_target(p), [mine], p.dtypes)):
             missed.append(p.name)
     assert not missed
 
