@@ -166,8 +166,24 @@ class _Session:
             pass
 
 
-def check_target(name: str, laws, dtypes, profile="default", seed=None, timeout=None, progress=None) -> TargetReport:
-    """Run every law of ``laws`` that the target implements, for each dtype, in a child process."""
+LAW_RUNS_PER_WORKER = 16  # fewer law runs than this per process: starting another costs more than it saves
+
+
+def default_workers() -> int:
+    """The worker processes a check may run per target: the cores this process may use (at most 8)."""
+    try:
+        cores = len(os.sched_getaffinity(0))
+    except AttributeError:  # not on Linux
+        cores = os.cpu_count() or 1
+    return max(1, min(8, cores))
+
+
+def check_target(name: str, laws, dtypes, profile="default", seed=None, timeout=None, progress=None,
+                 workers=1) -> TargetReport:
+    """Run every law of ``laws`` that the target implements, for each dtype, in child processes:
+    up to ``workers`` of them, each taking the next law run as it finishes one (one per
+    LAW_RUNS_PER_WORKER law runs at most). A law run's verdict does not depend on the process it
+    runs in (derandomised, or seeded per law); the results keep the order of the laws."""
     timeout = timeout or DEFAULT_TIMEOUT * (10 if profile == "thorough" else 1)
     with _Session(name, profile, seed, timeout) as session:
         report = session.report()
@@ -175,17 +191,48 @@ def check_target(name: str, laws, dtypes, profile="default", seed=None, timeout=
             return report
         ids = set(session.head["ids"])
         todo = [(law, d) for law in laws if set(law.ids) <= ids for d in dtypes if d in law.dtypes]
-        for i, (law, dtype) in enumerate(todo):
-            if progress:  # (done, total, what runs now), and after it the same with its result
-                progress(i, len(todo), law.name, dtype)
-            msg, incident = session.ask({"law": law.name, "dtype": dtype})
-            if incident:
-                msg = _error(law, dtype, name, incident["message"], incident["case"])
-            else:
-                msg["id"] = law.primary
-            report.results.append(msg)
-            if progress:
-                progress(i + 1, len(todo), law.name, dtype, msg)
+        results: list = [None] * len(todo)
+        lock = threading.Lock()
+        state = {"next": 0, "done": 0}
+
+        def take():
+            with lock:
+                i = state["next"]
+                if i >= len(todo):
+                    return None
+                state["next"] += 1
+                if progress:  # (done, total, what runs now), and after it the same with its result
+                    progress(state["done"], len(todo), todo[i][0].name, todo[i][1])
+                return i
+
+        def serve(sess):
+            while (i := take()) is not None:
+                law, dtype = todo[i]
+                msg, incident = sess.ask({"law": law.name, "dtype": dtype})
+                if incident:
+                    msg = _error(law, dtype, name, incident["message"], incident["case"])
+                else:
+                    msg["id"] = law.primary
+                with lock:
+                    results[i] = msg
+                    state["done"] += 1
+                    if progress:
+                        progress(state["done"], len(todo), law.name, dtype, msg)
+
+        def helper():
+            # another process for the same target; one that does not start leaves the work to the others
+            with _Session(name, profile, seed, timeout) as extra:
+                if extra.worker is not None:
+                    serve(extra)
+
+        threads = [threading.Thread(target=helper, daemon=True)
+                   for _ in range(min(max(1, workers), max(1, len(todo) // LAW_RUNS_PER_WORKER)) - 1)]
+        for t in threads:
+            t.start()
+        serve(session)
+        for t in threads:
+            t.join()
+        report.results.extend(results)
         return report
 
 
@@ -195,21 +242,21 @@ def applies(law, ids, dtypes) -> bool:
 
 
 def check_with_variants(name: str, laws, dtypes, profile="default", seed=None, timeout=None, progress=None,
-                        variants=True) -> list[tuple[str, TargetReport]]:
+                        variants=True, workers=1) -> list[tuple[str, TargetReport]]:
     """check_target on the target ``name`` and then, with ``variants``, on each of its API variants
     (Target.variants) as a target of its own, ``name[variant]``, each in its own process: a list of
     (the name it was checked by, its report), the base's first, then the variants'. A variant that
     has none of the laws selected (an --id it lacks) is left out: it was not named, so it is not a
     target that judged nothing; one that has some is judged as any target is (a load error, or
     nothing judged, is the gate's exit 2)."""
-    base = check_target(name, laws, dtypes, profile, seed, timeout, progress)
+    base = check_target(name, laws, dtypes, profile, seed, timeout, progress, workers)
     out = [(name, base)]
     if not variants or base.status != "checked":
         return out
     for variant, ids in base.variants.items():
         if any(applies(law, ids, dtypes) for law in laws):
             given = f"{name}[{variant}]"
-            rep = check_target(given, laws, dtypes, profile, seed, timeout, progress)
+            rep = check_target(given, laws, dtypes, profile, seed, timeout, progress, workers)
             if rep.status != "checked":  # it did not load: its report has the name it was given by
                 rep.name, rep.variant_of = f"{base.name}[{variant}]", base.name
             out.append((given, rep))

@@ -265,13 +265,18 @@ def cmd_check(args) -> int:
     """Every applicable law on each target, each target in its own process (check.py)."""
     from cgconform.properties import DTYPES, all_laws
 
-    from .check import check_with_variants, junit_xml
+    from .check import check_with_variants, default_workers, junit_xml
 
     if not names_known("check", args.target):
         return EXIT_USAGE
     from . import known as K
 
     known = K.load(args.known) if args.known else None  # a malformed file: InputFileError, exit 2 (main)
+    if args.workers is None:
+        args.workers = default_workers()
+    elif args.workers < 1:
+        err("cgconform check: --workers must be at least 1")
+        return EXIT_USAGE
     laws = [l for l in all_laws() if not args.id or any(i in args.id for i in l.ids)]
     if args.law:
         unknown = sorted(set(args.law) - {l.name for l in all_laws()})
@@ -286,7 +291,7 @@ def cmd_check(args) -> int:
         # the bar's last line says how long it took
         with progress(None, name, "law runs", quiet=args.quiet) as bar:
             reps = check_with_variants(name, laws, args.dtype or DTYPES, args.profile, args.seed, args.timeout,
-                                       law_progress(bar), variants=args.variants)
+                                       law_progress(bar), variants=args.variants, workers=args.workers)
         for given, rep in reps:
             reports.append(rep)
             st, note = K.apply(rep.results, known, (given, rep.name), vectors=False)
@@ -452,6 +457,9 @@ def parser() -> argparse.ArgumentParser:
                         epilog=GATE_EXITS, formatter_class=argparse.RawDescriptionHelpFormatter)
     ck.add_argument("--timeout", type=float, default=None,
                     help="seconds per law and dtype before the target counts as hung")
+    ck.add_argument("--workers", type=int, default=None, metavar="N",
+                    help="worker processes per target, each taking the next law run (default: one per core, "
+                         "at most 8; one per 16 law runs at most); the results do not depend on it")
     ck.add_argument("--law", action="append", metavar="NAME",
                     help="only this law, ID:name as `spec show` and the results name it (repeatable)")
     ck.add_argument("--variants", action="store_true",

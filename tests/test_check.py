@@ -170,3 +170,29 @@ def test_law_runs_only_the_laws_named_and_an_unknown_name_is_a_usage_error(tmp_p
     # with --id, only the laws named among that ID's: none here, so nothing was judged
     r = check("--target", "impl-numpy", "--law", "euclid.norm:accuracy", "--id", "euclid.dot", "--profile", "quick")
     assert r.returncode == 2 and "nothing judged" in r.stderr, r.stderr
+
+
+def test_workers_share_the_law_runs_and_the_results_do_not_change(monkeypatch):
+    """A target's law runs spread over several worker processes (check --workers) give the results
+    of one process, in the laws' order; a crash in one worker is recorded with its input there and
+    that worker starts anew, as with one."""
+    from cgconform.crosscheck import check as C
+    from cgconform.properties import all_laws
+
+    laws = [l for l in all_laws() if set(l.ids) <= {"euclid.norm", "euclid.dot"}]
+    monkeypatch.setattr(C, "LAW_RUNS_PER_WORKER", 1)  # two processes even for this handful of law runs
+    one = C.check_target("tests.targets:CrashOnZero", laws, ["float32"], "quick", workers=1)
+    seen = []
+    two = C.check_target("tests.targets:CrashOnZero", laws, ["float32"], "quick", workers=2,
+                         progress=lambda done, total, law, dtype, result=None: seen.append((done, result is None)))
+    import re
+
+    def timeless(results):  # a crash's message says how long the process lived
+        return [dict(x, message=re.sub(r"after [0-9.]+ s", "after T s", x.get("message") or "")) for x in results]
+
+    assert timeless(one.results) == timeless(two.results) and len(one.results) >= 4
+    assert [x["law"] for x in two.results] == [l.name for l in laws if "float32" in l.dtypes]  # the laws' order
+    assert any(x["status"] == "error" and "died" in x["message"] for x in two.results)
+    dones = [d for d, _ in seen]
+    assert dones == sorted(dones) and dones[-1] == len(two.results)  # the bar counts on, never back
+    assert sum(1 for _, before in seen if before) == len(two.results)
