@@ -219,11 +219,16 @@ def check_target(name: str, laws, dtypes, profile="default", seed=None, timeout=
                     if progress:
                         progress(state["done"], len(todo), law.name, dtype, msg)
 
+        failed: list = []  # an exception in another worker's thread, raised here: never a result left out
+
         def helper():
             # another process for the same target; one that does not start leaves the work to the others
-            with _Session(name, profile, seed, timeout) as extra:
-                if extra.worker is not None:
-                    serve(extra)
+            try:
+                with _Session(name, profile, seed, timeout) as extra:
+                    if extra.worker is not None:
+                        serve(extra)
+            except BaseException as e:  # noqa: BLE001 - re-raised in the caller's thread below
+                failed.append(e)
 
         threads = [threading.Thread(target=helper, daemon=True)
                    for _ in range(min(max(1, workers), max(1, len(todo) // LAW_RUNS_PER_WORKER)) - 1)]
@@ -232,6 +237,8 @@ def check_target(name: str, laws, dtypes, profile="default", seed=None, timeout=
         serve(session)
         for t in threads:
             t.join()
+        if failed:
+            raise failed[0]
         report.results.extend(results)
         return report
 

@@ -42,6 +42,8 @@ def identity(n=4):
 
 
 def matmul(A, B):
+    if any(len(row) < len(B) for row in A):  # a row too short for B: no silent truncation by zip
+        raise IndexError(f"matmul: a row of {min(len(row) for row in A)} entries against {len(B)} rows")
     conv: dict = {}  # each Fraction entry converted to mpf once for the whole product
     cols = [[B[k][j] for k in range(len(B))] for j in range(len(B[0]))]
     return [[sum_of_products(row, col, conv) for col in cols] for row in A]

@@ -196,3 +196,32 @@ def test_workers_share_the_law_runs_and_the_results_do_not_change(monkeypatch):
     dones = [d for d, _ in seen]
     assert dones == sorted(dones) and dones[-1] == len(two.results)  # the bar counts on, never back
     assert sum(1 for _, before in seen if before) == len(two.results)
+
+
+def test_an_error_in_another_workers_thread_is_raised_not_dropped(monkeypatch):
+    """If the thread serving a second worker fails (a bug of the suite, not of the target), check_target
+    raises it: a report with that worker's law runs missing would look complete."""
+    import time
+
+    from cgconform.crosscheck import check as C
+    from cgconform.properties import all_laws
+
+    laws = [l for l in all_laws() if l.ids == ("euclid.dot",)]
+    monkeypatch.setattr(C, "LAW_RUNS_PER_WORKER", 1)
+    made, ask = [], C._Session.ask
+    init = C._Session.__init__
+
+    def record(self, *a, **k):
+        made.append(self)
+        init(self, *a, **k)
+
+    def ask_or_fail(self, request):
+        if self is not made[0]:
+            raise RuntimeError("the second worker's thread failed")
+        time.sleep(0.5)  # the first worker is slow, so the second takes law runs
+        return ask(self, request)
+
+    monkeypatch.setattr(C._Session, "__init__", record)
+    monkeypatch.setattr(C._Session, "ask", ask_or_fail)
+    with pytest.raises(RuntimeError, match="second worker"):
+        C.check_target("impl-numpy", laws, ["float64"], "quick", workers=2)

@@ -161,6 +161,8 @@ def test_sum_of_products_is_the_plain_sum_bit_for_bit():
         assert [(type(x), x) for x in matvec(A, v)] == [(type(x), x) for x in
                                                         (sum((m * x for m, x in zip(r, v)), Fraction(0)) for r in A)]
     assert X.sum_of_products([], []) == 0 and type(X.sum_of_products([], [])) is Fraction
+    with pytest.raises(IndexError):  # a row shorter than B has rows: an error, as the plain sum's, not a truncation
+        matmul([[Fraction(1), Fraction(2)]], [[Fraction(1)], [Fraction(2)], [Fraction(3)]])
     assert X.sum_of_products([1.5], [2.0]) == 3.0  # not Fractions or mpf: the plain sum
 
 
