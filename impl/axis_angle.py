@@ -14,6 +14,8 @@ rotation matrices, nonzero directions, k in [0, 1]), never normalised; +-inf is 
 breaks the other rules too)."""
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
 from cgconform.spec import axis_angle as S
@@ -21,9 +23,10 @@ from cgconform.spec import quaternions as SQ
 from cgconform.spec.planes import unit_check_tolerance, unit_rule
 from cgconform.spec.transforms import FINITE_RULE
 
-from .core import asarrays, assemble, implements, lastdot, need_shape, to_binade, unit_roundoff
-from .euclid import sqrt_dd, sumsq_dd, two_product, two_square, two_sum
-from .quaternions import from_matrix_core, has_inf, plain_cross, reject_each, run_core, unit_bad
+from .core import (Entries, asarrays, assemble, blockwise, branches, guard, implements, lastdot, need_shape, to_binade,
+                   to_binade_parts, unit_roundoff)
+from .euclid import _split, sumsq_dd, two_product, two_square, two_sum
+from .quaternions import finite_checks, from_matrix_core, has_inf, plain_cross, reject_each, run_core, unit_bad
 
 __all__ = ["axis_angle_to_matrix", "axis_angle_from_matrix", "rotvec_to_matrix", "rotvec_from_matrix",
            "rotvec_to_quat", "rotvec_from_quat", "quat_to_axis_angle", "axis_angle_interpolate",
@@ -91,115 +94,158 @@ def axis_angle_to_matrix(axis, angle):
 
 # --- rotation vectors -----------------------------------------------------------------------------
 
-def _rv_parts(xp, r):
-    """(small, t2 for the series, unit axis and angle for the rest): r . r below sqrt(u) takes the
-    series; elsewhere r is scaled exactly to max |r_i| in [1, 2) and a = s / |s|, t = |s| 2^E."""
-    t2 = lastdot(xp, r, r)
-    small = t2 < _threshold(xp, r.dtype)
-    t2s = xp.where(small, t2, xp.zeros_like(t2))
-    s, inv = to_binade(xp, r)
-    ss = lastdot(xp, s, s)
-    ns = _safe_sqrt(xp, ss, ~small)
-    return small, t2s, s / ns[..., None], ns * inv
-
-
 def _fast_two_sum(xp, a, b):
     """(s, e), s = fl(a + b), s + e = a + b exactly, for |a| >= |b| (or a = 0)."""
     s = a + b
     return s, b - (s - a)
 
 
-def _squares_diff(xp, p, i, j, k):
-    """s_i^2 - s_j^2 - s_k^2 from the exact squares p (two products), rounded once."""
-    a, e1 = two_sum(xp, p[i][0], -p[j][0])
-    a, e2 = two_sum(xp, a, -p[k][0])
-    return a + ((e1 + e2) + ((p[i][1] - p[j][1]) - p[k][1]))
-
-
-def _rv_to_matrix_half_turns(xp, s, p, h, l, n, ch, sh, use):
-    """R of the quaternion (cot(t/2) |s|, s), for t/2 within pi/4 of pi/2 (|cos(t/2)| <= |sin(t/2)|),
-    in the homogeneous form R = I + 2 (w [s]_x + [s]_x^2) / (w^2 + s . s) with the diagonal as
-    (w^2 + s_i^2 - s_j^2 - s_k^2) / (w^2 + s . s). Near a half-turn Rodrigues' 1 - 2 sin^2(t/2)(1 - a_i^2)
-    cancels (R_ii ~ -1 from terms ~ 1 and 2, each carrying the rounding of a = s / |s| and of sin);
-    here s is exact, its squares and products are exact (two products), s . s is double length, and
-    the one inexact scalar, w = cot(t/2) |s|, is small (its error ~ u |w| |R_ij|): each entry is
-    within about 1.5u of itself. Only where ``use`` (elsewhere sin(t/2) may be 0)."""
-    k = ch / xp.where(use, sh, xp.ones_like(sh))
+def _rv_to_matrix_half_turns(xp, x, y, z, p0, e0, p1, e1, p2, e2, h, l, n, ch, sh, use):
+    """The entries of R of the quaternion (cot(t/2) |s|, s), s = (x, y, z), for t/2 within pi/4 of pi/2
+    (|cos(t/2)| <= |sin(t/2)|), in the homogeneous form R = I + 2 (w [s]_x + [s]_x^2) / (w^2 + s . s) with
+    the diagonal as (w^2 + s_i^2 - s_j^2 - s_k^2) / (w^2 + s . s). Near a half-turn Rodrigues'
+    1 - 2 sin^2(t/2)(1 - a_i^2) cancels (R_ii ~ -1 from terms ~ 1 and 2, each carrying the rounding of
+    a = s / |s| and of sin); here s is exact, its squares and products are exact (two products, p_i + e_i
+    = s_i^2), s . s = h + l is double length, and the one inexact scalar, w = cot(t/2) |s|, is small (its
+    error ~ u |w| |R_ij|): each entry is within about 1.5u of itself. Only where ``use`` (elsewhere
+    sin(t/2) may be 0)."""
+    k = ch / guard(xp, use, sh)
     w = k * n
     w2 = (k * k) * h
-    d = xp.where(use, h + (l + w2), xp.ones_like(h))  # h = 0 at r = 0 (the series' inputs)
-    x, y, z = s[..., 0], s[..., 1], s[..., 2]
+    d = guard(xp, use, h + (l + w2))  # h = 0 at r = 0 (the series' inputs)
+    (xh, xl), (yh, yl), (zh, zl) = _split(xp, x), _split(xp, y), _split(xp, z)
 
-    def off(a, b, c, sign):  # 2 (s_a s_b + sign w s_c) / d
-        q, e = two_product(xp, a, b)
-        return 2 * (q + (e + sign * (w * c))) / d
+    def off(a, ah, al, b, bh, bl, c):  # 2 (a b - w c) / d and 2 (a b + w c) / d, a b = q + e (two_product)
+        q = a * b
+        e = ((ah * bh - q) + ah * bl + al * bh) + al * bl
+        wc = w * c
+        return 2 * (q + (e - wc)) / d, 2 * (q + (e + wc)) / d
 
-    entries = [(w2 + _squares_diff(xp, p, 0, 1, 2)) / d, off(x, y, z, -1), off(x, z, y, 1),
-               off(x, y, z, 1), (w2 + _squares_diff(xp, p, 1, 0, 2)) / d, off(y, z, x, -1),
-               off(x, z, y, -1), off(y, z, x, 1), (w2 + _squares_diff(xp, p, 2, 0, 1)) / d]
-    entries = xp.broadcast_arrays(*entries)
-    return assemble(xp, entries, tuple(entries[0].shape), (3, 3))
+    e01, e10 = off(x, xh, xl, y, yh, yl, z)
+    e20, e02 = off(x, xh, xl, z, zh, zl, y)
+    e12, e21 = off(y, yh, yl, z, zh, zl, x)
+    # the diagonal: s_i^2 - s_j^2 - s_k^2 from the exact squares, rounded once (each -p_j negated once)
+    n0, n1, n2 = -p0, -p1, -p2
+
+    def diag(pi, ei, nj, ej, nk, ek):
+        a, f1 = two_sum(xp, pi, nj)
+        a, f2 = two_sum(xp, a, nk)
+        return (w2 + (a + ((f1 + f2) + ((ei - ej) - ek)))) / d
+
+    return (diag(p0, e0, n1, e1, n2, e2), e01, e02,
+            e10, diag(p1, e1, n0, e0, n2, e2), e12,
+            e20, e21, diag(p2, e2, n0, e0, n1, e1))
 
 
-def _rv_to_matrix_core(xp, r):
-    t2 = lastdot(xp, r, r)
-    small = t2 < _threshold(xp, r.dtype)
-    t2 = xp.where(small, t2, xp.zeros_like(t2))
+def _rv_rodrigues(xp, x, y, z, Sv, Vv):
+    """The entries of I + Sv [a]_x + Vv [a]_x^2, a = (x, y, z), as _rodrigues gives them (1 - Vv q is
+    1 + Vv * -q, bit for bit)."""
+    xy, xz, yz = Vv * (x * y), Vv * (x * z), Vv * (y * z)
+    sx, sy, sz = Sv * x, Sv * y, Sv * z
+    return (1 - Vv * (y * y + z * z), xy - sz, xz + sy,
+            xy + sz, 1 - Vv * (x * x + z * z), yz - sx,
+            xz - sy, yz + sx, 1 - Vv * (x * x + y * y))
+
+
+def _rv_series_matrix(xp, x, y, z, t2, small):
+    t2 = guard(xp, small, t2, 0)
     A = 1 - t2 / 6 + t2 * t2 / 120  # sin t / t
     B = 0.5 - t2 / 24 + t2 * t2 / 720  # (1 - cos t) / t^2
+    return _rv_rodrigues(xp, x, y, z, A, B)
+
+
+def _rv_closed_matrix(xp, x, y, z, use):
     # r scaled exactly; |s| in double length (n + nl), so t = |r| is t + tl to about u^2 and the
     # argument of sin and cos is right to far below an ulp of t (near a half-turn the off-diagonal
     # entries move with t: an ulp of pi is 4u)
-    s, inv = to_binade(xp, r)
-    p = [two_square(xp, s[..., i]) for i in range(3)]
-    h, l = sumsq_dd(xp, s, p)
-    n0, c = sqrt_dd(xp, h, l, ~small)
-    n, nl = _fast_two_sum(xp, n0, c)
+    (sx, sy, sz), inv = to_binade_parts(xp, [x, y, z])
+    (p0, e0), (p1, e1), (p2, e2) = two_square(xp, sx), two_square(xp, sy), two_square(xp, sz)
+    h, l = sumsq_dd(xp, None, [(p0, e0), (p1, e1), (p2, e2)])
+    n0 = xp.sqrt(guard(xp, use, h))  # sqrt_dd
+    nn, ne = two_square(xp, n0)
+    n, nl = _fast_two_sum(xp, n0, (((h - nn) - ne) + l) / (2 * n0))
     t = n * inv
     # the low part only where it is small against 1 (for t >= 64, t's own ulp is far beyond u,
     # and the bound's share t |cos t| covers it)
-    tl = xp.where(t < 64, nl * inv, xp.zeros_like(t))
-    sh0, ch0 = xp.sin(t * 0.5), xp.cos(t * 0.5)
-    sh = sh0 + ch0 * (tl * 0.5)  # sin((t + tl) / 2), first order in tl (tl^2 ~ u^2)
-    ch = ch0 - sh0 * (tl * 0.5)
-    half = xp.abs(ch) <= xp.abs(sh)  # t within pi/2 of an odd multiple of pi
-    # elsewhere Rodrigues about a = s / |s| with sin t and 2 sin^2(t/2); on the series' inputs (r, A, B)
-    a = s / n[..., None]
-    axis = xp.where(small[..., None], r, a)
-    Sv = xp.where(small, A, xp.sin(t) + xp.cos(t) * tl)
-    Vv = xp.where(small, B, 2 * (sh * sh))
-    R = _rodrigues(xp, axis, Sv, Vv)
-    Rh = _rv_to_matrix_half_turns(xp, s, p, h, l, n, ch, sh, half & ~small)
-    return xp.where((half & ~small)[..., None, None], Rh, R), has_inf(xp, r, 1)
+    tl = guard(xp, t < 64, nl * inv, 0)
+    th, tlh = t * 0.5, tl * 0.5
+    sh0, ch0 = xp.sin(th), xp.cos(th)
+    sh = sh0 + ch0 * tlh  # sin((t + tl) / 2), first order in tl (tl^2 ~ u^2)
+    ch = ch0 - sh0 * tlh
+    turn = (xp.abs(ch) <= xp.abs(sh)) & use  # t within pi/2 of an odd multiple of pi
+    return branches(xp, [turn], [(partial(_rv_to_matrix_half_turns, xp), (sx, sy, sz, p0, e0, p1, e1, p2, e2, h, l, n,
+                                                                         ch, sh, turn)),
+                                 (partial(_rv_rodrigues_of, xp), (sx, sy, sz, n, t, tl, sh))])
+
+
+def _rv_rodrigues_of(xp, sx, sy, sz, n, t, tl, sh):
+    # about a = s / |s| with sin t and 2 sin^2(t/2)
+    return _rv_rodrigues(xp, sx / n, sy / n, sz / n, xp.sin(t) + xp.cos(t) * tl, 2 * (sh * sh))
+
+
+def _rv_to_matrix_block(xp, x, y, z):
+    # per component, each form only where it is taken (core.branches): the series, the half-turn
+    # form, Rodrigues; each element's operations as they were
+    t2 = (x * x + y * y) + z * z  # lastdot(r, r)
+    small = t2 < _threshold(xp, t2.dtype)
+    entries = branches(xp, [small], [(partial(_rv_series_matrix, xp), (x, y, z, t2, small)),
+                                     (partial(_rv_closed_matrix, xp), (x, y, z, ~small))])
+    return (Entries(entries, (3, 3)),)
+
+
+def _rv_to_matrix_core(xp, r):
+    (R,) = blockwise(xp, partial(_rv_to_matrix_block, xp), r[..., 0], r[..., 1], r[..., 2])
+    return R
 
 
 @implements("rotvec.to_matrix")
 def rotvec_to_matrix(r):
     """R(r) = I + sin t K + (1 - cos t) K^2 about a = r/|r| (t = |r|, any length); series near 0;
     within pi/2 of a half-turn the homogeneous quaternion form on the exact scaled r."""
-    xp, (r,) = asarrays(r=r)
-    need_shape("r", r, (3,))
-    R, ir = run_core(xp, _rv_to_matrix_core, r)
-    return reject_each(xp, R, [(ir, "r", FINITE_RULE)])
+    xp, (ra,) = asarrays(r=r)
+    need_shape("r", ra, (3,))
+    R = run_core(xp, _rv_to_matrix_core, ra)
+    return reject_each(xp, R, finite_checks(xp, [("r", r, ra, 1)]))
+
+
+def _rv_series_quat(xp, x, y, z, t2, small):
+    t2 = guard(xp, small, t2, 0)
+    f = 0.5 - t2 / 48 + t2 * t2 / 3840  # sin(t/2) / t
+    return 1 - t2 / 8 + t2 * t2 / 384, f * x, f * y, f * z  # cos(t/2), f r
+
+
+def _rv_closed_quat(xp, x, y, z, use):
+    # r scaled exactly to max |r_i| in [1, 2), a = s / |s|, t = |s| 2^E
+    (sx, sy, sz), inv = to_binade_parts(xp, [x, y, z])
+    ns = xp.sqrt(guard(xp, use, (sx * sx + sy * sy) + sz * sz))
+    h = (ns * inv) * 0.5
+    sh = xp.sin(h)
+    return xp.cos(h), sh * (sx / ns), sh * (sy / ns), sh * (sz / ns)
+
+
+def _rv_to_quat_block(xp, x, y, z):
+    # per component (no (..., 3) x (..., 1) broadcasts), the closed form only where the series is not
+    # taken (core.branches); each element's operations as they were
+    t2 = (x * x + y * y) + z * z  # lastdot(r, r)
+    small = t2 < _threshold(xp, t2.dtype)
+    q = branches(xp, [small], [(partial(_rv_series_quat, xp), (x, y, z, t2, small)),
+                               (partial(_rv_closed_quat, xp), (x, y, z, ~small))])
+    return (Entries(q, (4,)),)
 
 
 def _rv_to_quat_core(xp, r):
-    small, t2, a, t = _rv_parts(xp, r)
-    f = 0.5 - t2 / 48 + t2 * t2 / 3840  # sin(t/2) / t
-    w_series = 1 - t2 / 8 + t2 * t2 / 384  # cos(t/2)
-    h = t * 0.5
-    w = xp.where(small, w_series, xp.cos(h))
-    v = xp.where(small[..., None], f[..., None] * r, xp.sin(h)[..., None] * a)
-    return xp.concat([w[..., None], v], axis=-1), has_inf(xp, r, 1)
+    # few temporaries a block: larger blocks (fewer calls)
+    (q,) = blockwise(xp, partial(_rv_to_quat_block, xp), r[..., 0], r[..., 1], r[..., 2], block=1 << 16)
+    return q
 
 
 @implements("rotvec.to_quat")
 def rotvec_to_quat(r):
     """[cos(t/2), sin(t/2)/t r], t = |r| (any length); the series of sin(t/2)/t near 0 (never 0/0)."""
-    xp, (r,) = asarrays(r=r)
-    need_shape("r", r, (3,))
-    q, ir = run_core(xp, _rv_to_quat_core, r)
-    return reject_each(xp, q, [(ir, "r", FINITE_RULE)])
+    xp, (ra,) = asarrays(r=r)
+    need_shape("r", ra, (3,))
+    q = run_core(xp, _rv_to_quat_core, ra)
+    return reject_each(xp, q, finite_checks(xp, [("r", r, ra, 1)]))
 
 
 def _canonical(xp, q):

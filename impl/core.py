@@ -7,7 +7,8 @@ import contextlib
 import contextvars
 import functools
 import inspect
-from typing import Callable
+import math
+from typing import Callable, NamedTuple
 
 import array_api_compat
 import numpy as np
@@ -502,3 +503,183 @@ def _to_binade(xp, P):
         g = xp.where(down, 2.0 ** k * one, xp.where(up, 2.0 ** -k * one, one))
         P, m, inv = P * f, m * f, inv * g
     return P, inv[..., 0]
+
+
+# --- numpy fast paths with the same per-element bits ------------------------------------------------
+#
+# impl's arithmetic is elementwise: an element's answer is a function of that element's inputs
+# alone, through IEEE operations and elementary functions that numpy evaluates the same way
+# wherever the element sits in an array (checked: tests/test_impl_same_bits.py). So on numpy work
+# that few elements need can be done for those alone, and a vector's components can be handled as
+# separate arrays (numpy's (..., 3) x (..., 1) broadcasts run a short inner loop per row, several
+# times slower). Under jax.jit shapes must be static, and torch's vectorised kernels may treat the
+# tail of an array apart: there everything runs on every element, as before.
+
+def pow2(xp, k, like):
+    """2^k (k an integer array with 2^k a normal number of like's dtype), exactly, in like's dtype.
+    numpy: built from its bits (several times faster than ldexp); elsewhere ldexp(1, k)."""
+    if isinstance(like, _NUMPY_TYPES):
+        if like.dtype == np.float64:
+            b = (k + 1023).astype(np.int64)
+            b <<= 52
+            return b.view(np.float64)
+        if like.dtype == np.float32:
+            b = (k + 127).astype(np.int32)
+            b <<= 23
+            return b.view(np.float32)
+    return native_library(like).ldexp(xp.ones_like(like), k)
+
+
+def to_binade_parts(xp, parts):
+    """to_binade for vectors given as their components (a list of arrays of one shape): the same
+    scaled components and 2^E, bit for bit. On numpy written out per component, the powers of two
+    built from their bits; elsewhere to_binade itself on the stacked components."""
+    if not all(isinstance(p, _NUMPY_TYPES) for p in parts):
+        s, inv = to_binade(xp, xp.stack(parts, axis=-1))
+        return [s[..., i] for i in range(len(parts))], inv
+    m = xp.abs(parts[0])
+    for p in parts[1:]:
+        m = xp.maximum(m, xp.abs(p))
+    m = np.asarray(m)
+    fmt = _BITS.get(m.dtype)
+    bits = None if fmt is None else m.view(fmt[0]) >> fmt[1]  # the biased exponent (m >= 0 or NaN)
+    if bits is None or bool(np.any(bits == 0)) and bool(np.any(m[bits == 0] > 0)):
+        # a subnormal maximum (or another format): _to_binade's frexp branch, step by step
+        _, e = np.frexp(m)
+        ok = (m > 0) & xp.isfinite(m)
+        E = xp.where(ok, e - 1, xp.zeros_like(e))
+        h = E // 2
+        f, g = pow2(xp, -h, m), pow2(xp, h - E, m)
+        return [p * f * g for p in parts], pow2(xp, h, m) * pow2(xp, E - h, m)
+    # E = floor(log2 m) for a normal m, 0 for 0, inf and NaN; h = E // 2; the factors 2^-h, 2^(h - E)
+    # and 2^E = 2^h 2^(E - h) from their bits (all normal: E >= emin here)
+    kind, shift, bias = fmt
+    E = (bits - bias) * ((bits - 1).view(kind.replace("i", "u")) < 2 * bias)
+    h = E >> 1
+    f, g = ((bias - h) << shift).view(m.dtype), ((bias + h - E) << shift).view(m.dtype)
+    return [p * f * g for p in parts], ((E + bias) << shift).view(m.dtype)
+
+
+_BITS = {np.dtype(np.float64): ("i8", 52, 1023), np.dtype(np.float32): ("i4", 23, 127)}
+
+
+def branches(xp, masks, cases):
+    """Piecewise evaluation, elementwise. ``cases`` is a list of (fn, args), one more than ``masks``:
+    where masks[k] is the first true mask, the outputs of fn_k(*args_k); where none is, those of the
+    last case. Each fn maps arrays of one batch shape (its args, of the masks' shape) elementwise to
+    a tuple of arrays of that shape.
+
+    numpy: each fn runs only on its own elements (its args gathered by index, its outputs scattered
+    back), so a costly branch costs only where it is taken; an element gets the bits it would get
+    among all (see above). Elsewhere every fn runs on every element and where selects: there each
+    fn must be safe on the elements it does not own (no error, and no NaN that a gradient would
+    carry back through the where: guard)."""
+    arrays = [*masks, *(a for _, args in cases for a in args)]
+    if not (masks and all(isinstance(a, _NUMPY_TYPES) for a in arrays)):
+        results = [fn(*args) for fn, args in cases]
+        out = list(results[-1])
+        for m, res in zip(reversed(masks), reversed(results[:-1])):
+            out = [xp.where(m, r, o) for r, o in zip(res, out)]
+        return tuple(out)
+    shape = arrays[0].shape
+    if any(a.shape != shape for a in arrays):
+        shape = tuple(np.broadcast_shapes(*(a.shape for a in arrays)))
+    size = int(np.prod(shape, dtype=np.int64))
+    owned, taken = [], None  # each case's elements: its mask and no earlier one
+    for m in masks:
+        m = _flat(m, shape)
+        owned.append(m if taken is None else m & ~taken)
+        taken = m if taken is None else taken | m
+    owned.append(~taken)
+    counts = [int(np.count_nonzero(o)) for o in owned]
+    out = None
+    for (fn, args), mine, count in zip(cases, owned, counts):
+        if count == size:  # one case for every element: no gather, no scatter
+            return tuple(np.reshape(np.broadcast_to(r, (size,)), shape) for r in fn(*(_flat(a, shape) for a in args)))
+        if count == 0:
+            continue
+        idx = np.flatnonzero(mine)
+        res = fn(*(np.take(_flat(a, shape), idx) for a in args))
+        if out is None:
+            out = [np.empty(size, dtype=np.asarray(r).dtype) for r in res]
+        for o, r in zip(out, res):
+            o[idx] = r
+    return tuple(np.reshape(o, shape) for o in out)
+
+
+_NUMPY_TYPES = (np.ndarray, np.generic)
+
+
+def _flat(a, shape):
+    """a broadcast to shape, flattened (a view where it can be)."""
+    if a.shape != shape:
+        a = np.broadcast_to(a, shape)
+    return a if a.ndim == 1 else np.reshape(a, (-1,))
+
+
+def guard(xp, use, x, other=1):
+    """where(use, x, other), other 1 or 0; on numpy x itself where use is all true (no pass over the
+    data). A branch's guards: off numpy branches runs a branch on every element, and an unsafe value
+    on one it does not own (0/0, say) would put NaN into gradients through the where; on numpy the
+    branch sees its own elements alone and the guard costs nothing."""
+    if isinstance(use, _NUMPY_TYPES) and bool(np.all(use)):
+        return x
+    return xp.where(use, x, xp.ones_like(x) if other == 1 else xp.zeros_like(x))
+
+
+BLOCK = 1 << 14  # elements: a block's temporaries (a few dozen) stay within the caches
+
+
+class Entries(NamedTuple):
+    """An output of a blockwise fn: arrays of the batch shape, row-major, that come back as one
+    array of shape batch + core: a vector's contiguous, a matrix's as assemble lays it out. A
+    matrix's may come as an iterator, computed one at a time: on numpy each is then written into the
+    output before the next is computed, so that few of a block's temporaries are alive at once."""
+    arrays: tuple
+    core: tuple
+
+
+def _assembled(xp, e: Entries):
+    arrays = xp.broadcast_arrays(*e.arrays)
+    if len(e.core) == 1:
+        return xp.stack(arrays, axis=-1)
+    return assemble(xp, arrays, tuple(arrays[0].shape), e.core)
+
+
+def blockwise(xp, fn, *args, block=BLOCK):
+    """fn(*args), for fn mapping arrays of one batch shape (the args', broadcast) elementwise to a
+    tuple of outputs: arrays whose leading dimensions are that shape, or Entries. numpy: ``block``
+    elements of the flattened batch at a time, written into the outputs, so that a block's many
+    temporaries stay in cache and none of them is as large as the batch (allocating and first
+    touching fresh memory costs more than the arithmetic on it); the same bits per element.
+    Elsewhere fn(*args) at once."""
+    shape = None
+    if all(isinstance(a, _NUMPY_TYPES) for a in args):
+        shape = tuple(np.broadcast_shapes(*(a.shape for a in args)))
+    size = None if shape is None else int(np.prod(shape, dtype=np.int64))
+    if size is None or size <= block:
+        return tuple(_assembled(xp, r) if isinstance(r, Entries) else r for r in fn(*args))
+    flat = [_flat(a, shape) for a in args]
+    outs = None
+    for lo in range(0, size, block):
+        hi = min(lo + block, size)
+        # each block's arguments contiguous (components of a (..., k) array are strided)
+        res = fn(*(np.ascontiguousarray(a[lo:hi]) for a in flat))
+        outs = outs or [None] * len(res)
+        for k, r in enumerate(res):
+            if not isinstance(r, Entries):
+                if outs[k] is None:  # laid out as the block's result
+                    outs[k] = np.empty_like(r, shape=(size,) + tuple(r.shape[1:]))
+                outs[k][lo:hi] = r
+            elif len(r.core) == 1:  # a vector's entries side by side (C order)
+                arrays = np.broadcast_arrays(*r.arrays)
+                if outs[k] is None:
+                    outs[k] = np.empty((size, len(arrays)), dtype=np.result_type(*arrays))
+                np.stack(arrays, axis=-1, out=outs[k][lo:hi])
+            else:  # a matrix's each in a row of its own: the batch-minor layout assemble gives
+                for j, a in enumerate(r.arrays):
+                    if outs[k] is None:
+                        outs[k] = np.empty((math.prod(r.core), size), dtype=np.asarray(a).dtype)
+                    outs[k][j, lo:hi] = a
+    return tuple(np.reshape(o if len(r.core) == 1 else np.moveaxis(o, 0, -1), shape + tuple(r.core))
+                 if isinstance(r, Entries) else np.reshape(o, shape + tuple(o.shape[1:])) for o, r in zip(outs, res))

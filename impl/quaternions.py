@@ -10,14 +10,16 @@ Each function's arithmetic is one "core" (xp, arrays) -> (answer, bad masks); th
 give NaN after it (core.reject)."""
 from __future__ import annotations
 
+from functools import partial
+
 from cgconform.spec import quaternions as S
 from cgconform.spec.planes import unit_check_tolerance, unit_rule
 from cgconform.spec.transforms import ORTHO_TOL
 
 from cgconform.spec.transforms import FINITE_RULE
 
-from .core import (asarrays, assemble, exact_jit, frexp, implements, is_traced, lastdot, need_shape, reject, times_pow2,
-                   to_binade, unit_roundoff)
+from .core import (Entries, asarrays, blockwise, exact_jit, frexp, implements, is_traced, lastdot, need_shape, reject,
+                   times_pow2, to_binade, to_binade_parts, unit_roundoff)
 from .transforms import matmul
 
 __all__ = ["quat_mul", "quat_conjugate", "quat_norm", "quat_inverse", "quat_from_axis_angle", "quat_rotate",
@@ -34,6 +36,17 @@ def has_inf(xp, x, core):
     if not is_traced(inf) and not bool(xp.any(inf)):
         return xp.asarray(False)  # eager and all finite: one reduction instead of one per element
     return xp.any(inf, axis=tuple(range(-core, 0))) if core else inf
+
+
+def finite_checks(xp, given):
+    """The +-inf checks, (mask, argument, FINITE_RULE) for reject_each in the order given, of (argument,
+    as passed, as converted, core dimensions). None where every argument came as the array used: the
+    wrapper (core._finite_inputs) checks exactly those after the call, in the same order, so checking them
+    here too would only repeat it; a converted argument (a list, a narrower dtype) may have overflowed to
+    inf in its conversion, unseen by the wrapper, and all are checked here then."""
+    if all(passed is x for _, passed, x, _ in given):
+        return []
+    return [(has_inf(xp, x, core), name, FINITE_RULE) for name, _, x, core in given]
 
 
 def reject_each(xp, out, checks):
@@ -160,45 +173,64 @@ def plain_cross(xp, a, b):
     return xp.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
+def _rotate_block(xp, w, u0, u1, u2, v0, v1, v2):
+    # per component (no (..., 3) x (..., 1) broadcasts): t = 2 u x s, r = (s + w t + u x t) 2^E
+    (s0, s1, s2), inv = to_binade_parts(xp, [v0, v1, v2])
+    t0, t1, t2 = 2 * (u1 * s2 - u2 * s1), 2 * (u2 * s0 - u0 * s2), 2 * (u0 * s1 - u1 * s0)
+    r = [((s0 + w * t0) + (u1 * t2 - u2 * t1)) * inv, ((s1 + w * t1) + (u2 * t0 - u0 * t2)) * inv,
+         ((s2 + w * t2) + (u0 * t1 - u1 * t0)) * inv]
+    return (Entries(r, (3,)),)
+
+
 def _rotate_core(xp, q, v):
-    s, inv = to_binade(xp, v)
-    w, u = q[..., :1], q[..., 1:]
-    t = 2 * plain_cross(xp, u, s)
-    r = (s + w * t + plain_cross(xp, u, t)) * inv[..., None]
-    return r, unit_bad(xp, q, S.QUAT_UNIT_CHECK), has_inf(xp, q, 1), has_inf(xp, v, 1)
+    # few temporaries a block: larger blocks (fewer calls)
+    (r,) = blockwise(xp, partial(_rotate_block, xp), *(q[..., i] for i in range(4)), *(v[..., i] for i in range(3)),
+                     block=1 << 16)
+    return r, unit_bad(xp, q, S.QUAT_UNIT_CHECK)
 
 
 @implements("quat.rotate")
 def quat_rotate(q, v):
     """v' = q [0, v] q^-1 for a unit q (checked): v + w t + u x t with t = 2 u x v, v scaled exactly
     by a power of two (so huge and tiny v neither overflow nor underflow in t)."""
-    xp, (q, v) = asarrays(q=q, v=v)
-    need_shape("q", q, (4,))
-    need_shape("v", v, (3,))
-    r, bad, iq, iv = run_core(xp, _rotate_core, q, v)
-    return reject_each(xp, r, [(bad, "q", unit_rule("q")), (iq, "q", FINITE_RULE), (iv, "v", FINITE_RULE)])
+    xp, (qa, va) = asarrays(q=q, v=v)
+    need_shape("q", qa, (4,))
+    need_shape("v", va, (3,))
+    r, bad = run_core(xp, _rotate_core, qa, va)
+    return reject_each(xp, r, [(bad, "q", unit_rule("q"))] + finite_checks(xp, [("q", q, qa, 1), ("v", v, va, 1)]))
 
 
-def _to_matrix(xp, q):
-    w, x, y, z = _parts(q)
+def _to_matrix_block(xp, w, x, y, z):
+    # per component, each product once; the unit check shares the squares (lastdot(q, q) - 1)
     xx, yy, zz = x * x, y * y, z * z
-    entries = [1 - 2 * (yy + zz), 2 * (x * y - w * z), 2 * (x * z + w * y),
-               2 * (x * y + w * z), 1 - 2 * (xx + zz), 2 * (y * z - w * x),
-               2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (xx + yy)]
-    return assemble(xp, entries, tuple(q.shape[:-1]), (3, 3))
+    xy, xz, yz, wx, wy, wz = x * y, x * z, y * z, w * x, w * y, w * z
+    bad = xp.abs((((w * w + xx) + yy) + zz) - 1) > S.QUAT_UNIT_CHECK * unit_roundoff(xp, w.dtype)  # unit_bad
+
+    def entries():  # one at a time (core.Entries), row-major
+        yield 1 - 2 * (yy + zz)
+        yield 2 * (xy - wz)
+        yield 2 * (xz + wy)
+        yield 2 * (xy + wz)
+        yield 1 - 2 * (xx + zz)
+        yield 2 * (yz - wx)
+        yield 2 * (xz - wy)
+        yield 2 * (yz + wx)
+        yield 1 - 2 * (xx + yy)
+
+    return Entries(entries(), (3, 3)), bad
 
 
 def _to_matrix_core(xp, q):
-    return _to_matrix(xp, q), unit_bad(xp, q, S.QUAT_UNIT_CHECK), has_inf(xp, q, 1)
+    return blockwise(xp, partial(_to_matrix_block, xp), *(q[..., i] for i in range(4)))
 
 
 @implements("quat.to_matrix")
 def quat_to_matrix(q):
     """The rotation matrix (column vectors, p' = R p) of a unit q (checked, never normalised)."""
-    xp, (q,) = asarrays(q=q)
-    need_shape("q", q, (4,))
-    R, bad, iq = run_core(xp, _to_matrix_core, q)
-    return reject_each(xp, R, [(bad, "q", unit_rule("q")), (iq, "q", FINITE_RULE)])
+    xp, (qa,) = asarrays(q=q)
+    need_shape("q", qa, (4,))
+    R, bad = run_core(xp, _to_matrix_core, qa)
+    return reject_each(xp, R, [(bad, "q", unit_rule("q"))] + finite_checks(xp, [("q", q, qa, 1)]))
 
 
 def det3(xp, R):
