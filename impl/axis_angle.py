@@ -25,7 +25,7 @@ from cgconform.spec.transforms import FINITE_RULE
 
 from .core import (Entries, asarrays, assemble, blockwise, branches, guard, implements, lastdot, need_shape, to_binade,
                    to_binade_parts, unit_roundoff)
-from .euclid import _split, sumsq_dd, two_product, two_square, two_sum
+from .euclid import sumsq_dd, two_product, two_square, two_sum, veltkamp_split
 from .quaternions import finite_checks, from_matrix_core, has_inf, plain_cross, reject_each, run_core, unit_bad
 
 __all__ = ["axis_angle_to_matrix", "axis_angle_from_matrix", "rotvec_to_matrix", "rotvec_from_matrix",
@@ -113,7 +113,7 @@ def _rv_to_matrix_half_turns(xp, x, y, z, p0, e0, p1, e1, p2, e2, h, l, n, ch, s
     w = k * n
     w2 = (k * k) * h
     d = guard(xp, use, h + (l + w2))  # h = 0 at r = 0 (the series' inputs)
-    (xh, xl), (yh, yl), (zh, zl) = _split(xp, x), _split(xp, y), _split(xp, z)
+    (xh, xl), (yh, yl), (zh, zl) = veltkamp_split(xp, x), veltkamp_split(xp, y), veltkamp_split(xp, z)
 
     def off(a, ah, al, b, bh, bl, c):  # 2 (a b - w c) / d and 2 (a b + w c) / d, a b = q + e (two_product)
         q = a * b

@@ -60,7 +60,7 @@ def plain_norm(xp, P):
 
 # --- error-free transformations (Dekker, Knuth): IEEE +, -, * only, no FMA needed ----------------
 
-def _split(xp, x):
+def veltkamp_split(xp, x):
     """Veltkamp's split x = hi + lo, hi with the upper half of the mantissa (exact products of halves)."""
     f = 2.0 ** 27 + 1 if x.dtype == xp.float64 else 2.0 ** 12 + 1
     c = f * x
@@ -72,15 +72,15 @@ def two_product(xp, x, y):
     """(p, e) with p = fl(x y) and p + e = x y exactly (Dekker; no FMA needed; an FMA contraction
     under jit gives the same e, the products of halves being exact)."""
     p = x * y
-    xh, xl = _split(xp, x)
-    yh, yl = _split(xp, y)
+    xh, xl = veltkamp_split(xp, x)
+    yh, yl = veltkamp_split(xp, y)
     return p, ((xh * yh - p) + xh * yl + xl * yh) + xl * yl
 
 
 def two_square(xp, x):
     """two_product(x, x) with one split: (p, e), p = fl(x^2), p + e = x^2 exactly."""
     p = x * x
-    xh, xl = _split(xp, x)
+    xh, xl = veltkamp_split(xp, x)
     return p, ((xh * xh - p) + 2 * (xh * xl)) + xl * xl
 
 
