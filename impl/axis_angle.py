@@ -214,9 +214,15 @@ def _rv_series_quat(xp, x, y, z, t2, small):
     return 1 - t2 / 8 + t2 * t2 / 384, f * x, f * y, f * z  # cos(t/2), f r
 
 
+# Where every nonzero |r_i| is within [2^-k, 2^k], the scaled and the unscaled r's squares and their
+# sums are normal numbers (at least 2^-4k) and finite: the closed form's operations (squares, sum,
+# sqrt, quotients, |s| 2^E) then give the same bits on either (core.to_binade_parts).
+_QUAT_EQUIVARIANT = {np.dtype(np.float64): 200, np.dtype(np.float32): 30}
+
+
 def _rv_closed_quat(xp, x, y, z, use):
     # r scaled exactly to max |r_i| in [1, 2), a = s / |s|, t = |s| 2^E
-    (sx, sy, sz), inv = to_binade_parts(xp, [x, y, z])
+    (sx, sy, sz), inv = to_binade_parts(xp, [x, y, z], _QUAT_EQUIVARIANT)
     ns = xp.sqrt(guard(xp, use, (sx * sx + sy * sy) + sz * sz))
     h = (ns * inv) * 0.5
     sh = xp.sin(h)

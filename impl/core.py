@@ -416,28 +416,113 @@ def times_pow2(xp, x, E):
     result does not. Exact unless the result underflows: scaling up never loses a bit (a subnormal
     x included), and scaling down rounds only where the product is subnormal (eta / 2 a step).
     Multiplying rather than ldexp(x, E): torch 2.13's ldexp has a zero gradient for E < 0."""
-    lib = native_library(x)
     fi = xp.finfo(x.dtype)
     emin = int(np.frexp(float(fi.smallest_normal))[1]) - 1  # -1022, -126
     emax = int(np.frexp(float(fi.max))[1]) - 1  # 1023, 127 (log2 of the maximum rounds up to 1024)
-    one = xp.ones_like(x)
-    for _ in range(2):
+    for _ in range(3):  # the third step's E is within [emin, emax] for any |E| the callers give
         step = xp.clip(E, emin, emax)
-        x = x * lib.ldexp(one, step)
+        x = x * pow2(xp, step, x)
         E = E - step
-    return x * lib.ldexp(one, E)
+    return x
 
 
-def exponent(xp, x):
-    """floor(log2 |x|) for finite nonzero x (0 elsewhere), exactly, from frexp."""
-    _, e = frexp(xp, x)
+def exponent(xp, x, nonnegative=False):
+    """floor(log2 |x|) for finite nonzero x, subnormals included (0 elsewhere), exactly: frexp's
+    e - 1, read from the bits where the library can reinterpret them (numpy, jax, torch: a shift
+    and a few selects, where jax's frexp is some twenty operations), else from frexp."""
+    fmt = _FORMATS.get(str(x.dtype).split(".")[-1])
+    if fmt is None or native_library(x) is None:
+        _, e = frexp(xp, x)
+        ok = (x != 0) & xp.isfinite(x)
+        return xp.where(ok, e - 1, xp.zeros_like(e))
+    width, mant, bias = fmt
+    if isinstance(x, _NUMPY_TYPES):
+        E = _normal_exponent(x if nonnegative else np.abs(x), fmt)
+        if E is not None:
+            return E
+    a = xp.abs(_no_gradient(x))
+    sub = a < float(xp.finfo(x.dtype).smallest_normal)  # 0 and subnormals: scaled up by 2^mant+1, exactly
+    a = xp.where(sub, a * float(2.0 ** (mant + 1)), a)
+    biased = _bits_as(a, "int") >> mant  # the sign bit is clear
+    E = biased - xp.where(sub, bias + mant + 1, bias)
     ok = (x != 0) & xp.isfinite(x)
-    return xp.where(ok, e - 1, xp.zeros_like(e))
+    return xp.where(ok, E, xp.zeros_like(E))
+
+
+def _normal_exponent(a, fmt):
+    """exponent of a numpy array of magnitudes with no subnormal in it, from the bits alone (None
+    where there is a subnormal)."""
+    width, mant, bias = fmt
+    b = np.asarray(a).view(_INT[width]) >> mant  # the biased exponent
+    zero_or_sub = b == 0
+    if np.any(zero_or_sub) and np.any(a[zero_or_sub] > 0):
+        return None
+    return (b - bias) * ((b - 1).view(_UINT[width]) < 2 * bias)  # 0 where b is 0 or all ones
+
+
+def _from_biased(b, dtype):
+    """numpy: the powers of two of the biased exponents b (each in [1, 2 bias]) in dtype."""
+    width, mant, _ = _FORMATS[str(dtype)]
+    b = np.asarray(b).astype(_INT[width], copy=False)
+    b <<= mant  # b is a new array: k + bias
+    return b.view(dtype)
+
+
+def pow2(xp, k, like):
+    """2^k in like's dtype, exactly, for an integer array k with 2^k a normal number of that dtype:
+    built from its bits (numpy, jax, torch; several times faster than ldexp), else ldexp(1, k)."""
+    fmt = _FORMATS.get(str(like.dtype).split(".")[-1])
+    if fmt is None or native_library(like) is None:
+        return native_library(like).ldexp(xp.ones_like(like), k)
+    width, mant, bias = fmt
+    if isinstance(like, _NUMPY_TYPES):
+        return _from_biased(k + bias, like.dtype)
+    b = _as_int(xp, k + bias, width) << mant
+    return _bits_as(b, str(like.dtype).split(".")[-1])
+
+
+_FORMATS = {"float64": (64, 52, 1023), "float32": (32, 23, 127)}  # width, mantissa bits, bias
+_INT = {64: np.int64, 32: np.int32}
+_UINT = {64: np.uint64, 32: np.uint32}
+
+
+def _no_gradient(x):
+    if array_api_compat.is_torch_array(x):
+        return x.detach()
+    if array_api_compat.is_jax_array(x) or is_traced(x):
+        import jax
+
+        return jax.lax.stop_gradient(x)
+    return x
 
 
 def _binade_steps(bits: int):
     # powers of two whose greedy sums reach every exponent of the format (2^k stays normal)
     return (512, 512, 256, 128, 64, 32, 16, 8, 4, 2, 1) if bits == 53 else (64, 64, 32, 16, 8, 4, 2, 1)
+
+
+def _as_int(xp, k, width):
+    return xp.astype(k, xp.int64 if width == 64 else xp.int32)
+
+
+def _bits_as(x, to: str):
+    """x's bits reinterpreted: a float as the signed integer of its width ("int"), or an integer as
+    the float dtype named."""
+    width = x.dtype.itemsize * 8 if hasattr(x.dtype, "itemsize") else None
+    if array_api_compat.is_torch_array(x):
+        import torch
+
+        width = torch.finfo(x.dtype).bits if x.dtype.is_floating_point else torch.iinfo(x.dtype).bits
+        dtype = {64: torch.int64, 32: torch.int32}[width] if to == "int" else getattr(torch, to)
+        return x.view(dtype)
+    if array_api_compat.is_jax_array(x) or is_traced(x):
+        import jax
+        import jax.numpy as jnp
+
+        dtype = {64: jnp.int64, 32: jnp.int32}[width] if to == "int" else getattr(jnp, to)
+        return jax.lax.bitcast_convert_type(x, dtype)
+    dtype = {64: np.int64, 32: np.int32}[width] if to == "int" else np.dtype(to)
+    return np.asarray(x).view(dtype)
 
 
 _JITTED: dict = {}
@@ -480,18 +565,14 @@ def _to_binade(xp, P):
             m = xp.maximum(m, A[..., i:i + 1])
     else:
         m = xp.max(A, axis=-1, keepdims=True)
-    lib = native_library(P)
-    if lib is not None:
-        _, e = lib.frexp(m)  # m = f 2^e, f in [0.5, 1)
-        ok = (m > 0) & xp.isfinite(m)
-        E = xp.where(ok, e - 1, xp.zeros_like(e))
-        # Multiply by the factors rather than ldexp(P, .): torch 2.13's ldexp has a zero gradient
-        # for negative exponents. Two factors 2^(-h), 2^(h - E), each normal, so none leaves the
-        # range.
+    if native_library(P) is not None:
+        # m = f 2^E, f in [1, 2) (E = 0 for 0, inf and NaN). Multiply by the factors rather than
+        # ldexp(P, .): torch 2.13's ldexp has a zero gradient for negative exponents. Two factors
+        # 2^(-h), 2^(h - E), each normal, so none leaves the range.
+        E = exponent(xp, m)
         h = E // 2
-        one = xp.ones_like(m)
-        scaled = P * lib.ldexp(one, -h) * lib.ldexp(one, h - E)
-        inv = lib.ldexp(one, h) * lib.ldexp(one, E - h)
+        scaled = P * pow2(xp, -h, m) * pow2(xp, h - E, m)
+        inv = pow2(xp, h, m) * pow2(xp, E - h, m)
         return scaled, inv[..., 0]
     bits = 53 if float(xp.finfo(P.dtype).eps) == 2.0 ** -52 else 24
     one = xp.ones_like(m)
@@ -515,52 +596,46 @@ def _to_binade(xp, P):
 # times slower). Under jax.jit shapes must be static, and torch's vectorised kernels may treat the
 # tail of an array apart: there everything runs on every element, as before.
 
-def pow2(xp, k, like):
-    """2^k (k an integer array with 2^k a normal number of like's dtype), exactly, in like's dtype.
-    numpy: built from its bits (several times faster than ldexp); elsewhere ldexp(1, k)."""
-    if isinstance(like, _NUMPY_TYPES):
-        if like.dtype == np.float64:
-            b = (k + 1023).astype(np.int64)
-            b <<= 52
-            return b.view(np.float64)
-        if like.dtype == np.float32:
-            b = (k + 127).astype(np.int32)
-            b <<= 23
-            return b.view(np.float32)
-    return native_library(like).ldexp(xp.ones_like(like), k)
-
-
-def to_binade_parts(xp, parts):
+def to_binade_parts(xp, parts, equivariant_within=None):
     """to_binade for vectors given as their components (a list of arrays of one shape): the same
-    scaled components and 2^E, bit for bit. On numpy written out per component, the powers of two
-    built from their bits; elsewhere to_binade itself on the stacked components."""
-    if not all(isinstance(p, _NUMPY_TYPES) for p in parts):
-        s, inv = to_binade(xp, xp.stack(parts, axis=-1))
-        return [s[..., i] for i in range(len(parts))], inv
+    scaled components and 2^E, bit for bit, without stacking them.
+
+    equivariant_within: exponents {dtype: k} for a caller whose arithmetic on the parts gives
+    results scaled exactly by 2^-E when its inputs are (IEEE operations commute with powers of two
+    where nothing leaves the normal range), provided every nonzero component lies within
+    [2^-k, 2^k], unscaled and so scaled (then within [2^-2k, 2)). On numpy a block whose
+    components all do is returned unscaled, with 2^E = 1: the caller's bits, at less cost."""
+    if equivariant_within is not None and all(isinstance(p, _NUMPY_TYPES) for p in parts):
+        k = equivariant_within.get(np.dtype(parts[0].dtype))
+        if k is not None and all(_within_binades(np.abs(p), k) for p in parts):
+            return list(parts), np.ones_like(parts[0])
     m = xp.abs(parts[0])
     for p in parts[1:]:
         m = xp.maximum(m, xp.abs(p))
-    m = np.asarray(m)
-    fmt = _BITS.get(m.dtype)
-    bits = None if fmt is None else m.view(fmt[0]) >> fmt[1]  # the biased exponent (m >= 0 or NaN)
-    if bits is None or bool(np.any(bits == 0)) and bool(np.any(m[bits == 0] > 0)):
-        # a subnormal maximum (or another format): _to_binade's frexp branch, step by step
-        _, e = np.frexp(m)
-        ok = (m > 0) & xp.isfinite(m)
-        E = xp.where(ok, e - 1, xp.zeros_like(e))
-        h = E // 2
-        f, g = pow2(xp, -h, m), pow2(xp, h - E, m)
-        return [p * f * g for p in parts], pow2(xp, h, m) * pow2(xp, E - h, m)
-    # E = floor(log2 m) for a normal m, 0 for 0, inf and NaN; h = E // 2; the factors 2^-h, 2^(h - E)
-    # and 2^E = 2^h 2^(E - h) from their bits (all normal: E >= emin here)
-    kind, shift, bias = fmt
-    E = (bits - bias) * ((bits - 1).view(kind.replace("i", "u")) < 2 * bias)
-    h = E >> 1
-    f, g = ((bias - h) << shift).view(m.dtype), ((bias + h - E) << shift).view(m.dtype)
-    return [p * f * g for p in parts], ((E + bias) << shift).view(m.dtype)
+    fmt = _FORMATS.get(str(m.dtype))
+    if isinstance(m, _NUMPY_TYPES) and fmt is not None:
+        E = _normal_exponent(m, fmt)
+        if E is not None:  # 2^E itself normal
+            bias, h = fmt[2], E >> 1  # h = E // 2
+            f, g = _from_biased(bias - h, m.dtype), _from_biased((h - E) + bias, m.dtype)
+            return [p * f * g for p in parts], _from_biased(E + bias, m.dtype)
+    if native_library(m) is None:
+        s, inv = to_binade(xp, xp.stack(parts, axis=-1))
+        return [s[..., i] for i in range(len(parts))], inv
+    E = exponent(xp, m, nonnegative=True)
+    h = E >> 1  # E // 2
+    f, g = pow2(xp, -h, m), pow2(xp, h - E, m)
+    return [p * f * g for p in parts], pow2(xp, h, m) * pow2(xp, E - h, m)
 
 
-_BITS = {np.dtype(np.float64): ("i8", 52, 1023), np.dtype(np.float32): ("i4", 23, 127)}
+def _within_binades(a, k):
+    """Every element of a (magnitudes) 0 or within [2^-k, 2^k] (NaN is not): two reductions, and a
+    pass only where a zero is present."""
+    if a.size == 0:
+        return True
+    if not a.max() <= 2.0 ** k:
+        return False
+    return bool(a.min() >= 2.0 ** -k) or bool(np.all((a >= 2.0 ** -k) | (a == 0)))
 
 
 def branches(xp, masks, cases):

@@ -13,7 +13,7 @@ import numpy as np
 
 from cgconform.spec.projections import FAR_RULE, LOOK_AT_REJECT, NEAR_RULE, SIZE_RULES, UP_RULE, pi_below
 
-from .core import asarrays, implements, lastdot, native_library, need_shape, reject, to_binade, unit_roundoff
+from .core import asarrays, exponent, implements, lastdot, need_shape, pow2, reject, to_binade, unit_roundoff
 from .euclid import cross_kernel, sqrt_sumsq
 
 __all__ = ["perspective_project", "perspective_matrix", "parallel_project", "parallel_matrix", "look_at",
@@ -46,16 +46,12 @@ def _bits(xp, dtype):
 def _split(xp, x):
     """x = m 2^e exactly, |m| in [1, 2) (m = 0 for x = 0): m by multiplying with two normal powers
     of two (gradients flow; torch's ldexp has none for negative exponents), e an integer array."""
-    lib = native_library(x)
-    _, e = lib.frexp(x)
-    ok = (x != 0) & xp.isfinite(x)
-    E = xp.where(ok, e - 1, xp.zeros_like(e))
+    E = exponent(xp, x)
     h = E // 2
-    one = xp.ones_like(x)
-    return x * lib.ldexp(one, -h) * lib.ldexp(one, h - E), E
+    return x * pow2(xp, -h, x) * pow2(xp, h - E, x), E
 
 
-def _pow2(xp, lib, like, K):
+def _times_pow2(xp, like, K):
     """Multiply ``like`` by 2^K as three factors 2^k (each normal): only the last may round."""
     bits = _bits(xp, like.dtype)
     lo, hi = (-1082, 1028) if bits == 53 else (-154, 132)
@@ -63,18 +59,16 @@ def _pow2(xp, lib, like, K):
     k1 = K // 3
     k2 = (K - k1) // 2
     k3 = K - k1 - k2
-    one = xp.ones_like(like)
-    return like * lib.ldexp(one, k1) * lib.ldexp(one, k2) * lib.ldexp(one, k3)
+    return like * pow2(xp, k1, like) * pow2(xp, k2, like) * pow2(xp, k3, like)
 
 
 def _mul_div(xp, x, d, z):
     """x d / z, right wherever it is representable: (m_x m_d) / m_z in [1/2, 4), then 2^K."""
-    lib = native_library(x)
     mx, ex = _split(xp, x)
     md, ed = _split(xp, d)
     mz, ez = _split(xp, z)
     mz = xp.where(mz == 0, xp.ones_like(mz), mz)
-    return _pow2(xp, lib, (mx * md) / mz, ex + ed - ez)
+    return _times_pow2(xp, (mx * md) / mz, ex + ed - ez)
 
 
 def _overflowed(xp, r, a, b):

@@ -69,6 +69,23 @@ def _cases(id, dtype, rng):
                 ("blocks", {"r": np.tile(r, (6, 1))[: (1 << 16) + 123]}), ("empty", {"r": r[:0]})]
         out += [(f"one {i}", {"r": r[i]}) for i in range(0, 2000, 97)]
         out += [("inf", {"r": np.array([[1, 2, 3], [np.inf, 0, 1]], dtype=dtype)}), ("list", {"r": [0.1, 0.2, 0.3]})]
+        # batches whose every component is 0 or within the band where rotvec.to_quat skips the exact
+        # scaling (2^+-200, 2^+-30 in float32), up to its edges, and the same just past an edge
+        k = 200 if dtype == np.float64 else 30
+        m = rng.choice([1.0, -1.0], (3000, 3)) * 2.0 ** rng.uniform(-k + 0.5, k - 0.5, (3000, 3))
+        m[:40] = rng.choice([0.0, 2.0 ** -k, -(2.0 ** k), 2.0 ** (k - 1) * 1.5, 1.0], (40, 3))
+        m[40:80, rng.integers(0, 3, 40)] = 0.0
+        m[80:100] = 2.0 ** k * rng.uniform(0.999, 1, (20, 3))
+        m[100:120] = 2.0 ** -k * rng.uniform(1, 1.001, (20, 3))
+        m = m.astype(dtype)
+        edges = [("within the band", None), ("one past the top", 2.0 ** k * 2), ("one below", 2.0 ** -k / 2)]
+        for label, edge in edges:
+            b = m.copy()
+            if edge is not None:
+                b[-1, 0] = edge
+            out.append((label, {"r": b}))
+        # and a batch where skipping the scaling would change the bits: squares subnormal unscaled
+        out.append(("all tiny", {"r": (rng.normal(size=(500, 3)) * 2.0 ** (-520 if k == 200 else -70)).astype(dtype)}))
         return out
     q = _unit_quats(rng, dtype, 2000)
     if id == "quat.to_matrix":
@@ -106,7 +123,12 @@ def _outcome(fn, kw):
 def test_numpy_fast_paths_give_the_plain_routes_bits(id, dtype, monkeypatch):
     rng = np.random.default_rng([IDS.index(id), np.dtype(dtype).itemsize])
     cases = _cases(id, dtype, rng)
+    seen = []  # the band test's answers: the unscaled route must be taken, and refused
+    within = core._within_binades
+    monkeypatch.setattr(core, "_within_binades", lambda a, k: seen.append(within(a, k)) or seen[-1])
     fast = [_outcome(IMPLS[id], kw) for _, kw in cases]
+    if id == "rotvec.to_quat":
+        assert True in seen and False in seen
     monkeypatch.setattr(core, "_NUMPY_TYPES", ())  # numpy arrays now take the route of jax and torch
     plain = [_outcome(IMPLS[id], kw) for _, kw in cases]
     for (label, _), f, p in zip(cases, fast, plain):
@@ -186,3 +208,48 @@ def test_numpy_gives_an_element_the_same_bits_wherever_it_sits(fn, dtype):
                         (slice(7, 8), outputs(x[7:8])), (idx, outputs(np.take(x, idx)))]:
         for a, b in zip(full, part):
             assert np.array_equal(a[where], b)
+
+
+def _special_floats(dtype):
+    fi = np.finfo(dtype)
+    tiny, sub = float(fi.smallest_normal), float(fi.smallest_subnormal)
+    S = [0.0, -0.0, sub, 3 * sub, tiny / 2, tiny - sub, tiny, tiny * 1.5, 0.5, 1.0, 1.5, 2.0 - float(fi.eps),
+         2.0, 3.0, float(fi.max) / 2, float(fi.max), np.inf, -np.inf, np.nan, -np.nan]
+    rng = np.random.default_rng(3)
+    lo, hi = np.log2(sub), np.log2(float(fi.max))
+    R = np.exp2(rng.uniform(lo, hi, 4000)) * rng.choice([1, -1], 4000)
+    with np.errstate(over="ignore"):
+        return np.concatenate([np.array(S), -np.array(S), R]).astype(dtype)
+
+
+@pytest.mark.parametrize("backend", ["numpy", "jax", "torch"])
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+def test_exponent_and_pow2_from_the_bits_are_frexp_and_ldexp(backend, dtype):
+    """core.exponent and core.pow2 read and build floats' bits (to_binade, times_pow2 and the
+    projections' splits rest on them): the exponent is the frexp route's, e - 1 where x != 0 and is
+    finite, else 0, as the library evaluates it (on the CPU jax treats a subnormal as 0), on every
+    float; and pow2 is ldexp(1, k) on every k of the normal range, bit for bit."""
+    from cgconform.properties.target import backend_module, from_backend, to_backend
+
+    try:
+        xp = array_api_compat_namespace(backend_module(backend))
+    except ImportError as e:
+        pytest.skip(f"{backend}: {e}")
+    x = _special_floats(dtype)
+    xb = to_backend(backend, x)
+    _, e = core.native_library(xb).frexp(xb)
+    want = np.asarray(from_backend(xp.where((xb != 0) & xp.isfinite(xb), e - 1, xp.zeros_like(e))))
+    got = np.asarray(from_backend(core.exponent(xp, xb)))
+    assert np.array_equal(got, want), x[got != want][:5]
+    fi = np.finfo(dtype)
+    emin, emax = int(np.frexp(float(fi.smallest_normal))[1]) - 1, int(np.frexp(float(fi.max))[1]) - 1
+    k = np.arange(emin, emax + 1)
+    like = to_backend(backend, np.ones(len(k), dtype=dtype))
+    p = np.asarray(from_backend(core.pow2(xp, to_backend(backend, k), like)))
+    assert p.dtype == dtype and np.array_equal(p, np.ldexp(np.ones(len(k), dtype=dtype), k))
+
+
+def array_api_compat_namespace(module):
+    import array_api_compat
+
+    return array_api_compat.array_namespace(module.asarray(np.zeros(1)))
