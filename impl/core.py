@@ -570,7 +570,7 @@ def _to_binade(xp, P):
         # ldexp(P, .): torch 2.13's ldexp has a zero gradient for negative exponents. Two factors
         # 2^(-h), 2^(h - E), each normal, so none leaves the range.
         E = exponent(xp, m)
-        h = E // 2
+        h = E >> 1  # E // 2 (an arithmetic shift: one operation where floor division is several on jax)
         scaled = P * pow2(xp, -h, m) * pow2(xp, h - E, m)
         inv = pow2(xp, h, m) * pow2(xp, E - h, m)
         return scaled, inv[..., 0]

@@ -47,7 +47,7 @@ def _split(xp, x):
     """x = m 2^e exactly, |m| in [1, 2) (m = 0 for x = 0): m by multiplying with two normal powers
     of two (gradients flow; torch's ldexp has none for negative exponents), e an integer array."""
     E = exponent(xp, x)
-    h = E // 2
+    h = E >> 1  # E // 2
     return x * pow2(xp, -h, x) * pow2(xp, h - E, x), E
 
 
