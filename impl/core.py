@@ -141,7 +141,9 @@ def _compiled_call(formula_id: str, fn, bound: dict):
             with deferred_checks() as sink:
                 result = _finite_inputs(formula_id, named, fn(**named))
             checks[:] = [(name, rule) for _, name, rule in sink]
-            return result, [bad for bad, _, _ in sink]
+            # the flags as one array, stacked in the compiled program (stacking them after the call
+            # was an eager jax operation per flag on every call)
+            return result, (jax.numpy.stack([bad for bad, _, _ in sink]) if sink else None)
 
         jitted = jax.jit(run)
         try:
@@ -157,8 +159,8 @@ def _compiled_call(formula_id: str, fn, bound: dict):
     else:
         out = entry[0](arrays)
     result, flags = out
-    if flags:
-        for bad, (name, rule) in zip(np.asarray(jax.numpy.stack(flags)), entry[1]):
+    if flags is not None:
+        for bad, (name, rule) in zip(np.asarray(flags), entry[1]):
             if bad:
                 raise DomainError(name, rule)
     return result
