@@ -124,6 +124,17 @@ def jit_matches_eager() -> bool:
     return _JIT_EXACT[0]
 
 
+_FOLDS: dict = {}
+
+
+def folds_strings(formula_id: str, fold: Callable) -> None:
+    """Register, for impl on jax compiled, how an ID's string arguments become traced arrays:
+    fold(strings) -> (static key, {name: numpy array}, make), where make(traced arrays) gives the
+    string arguments' stand-ins inside the compiled call; or None (no folding for these strings).
+    The calls whose strings share a static key then share one compilation."""
+    _FOLDS[formula_id] = fold
+
+
 def _compiled_call(formula_id: str, fn, bound: dict):
     import jax
 
@@ -131,13 +142,22 @@ def _compiled_call(formula_id: str, fn, bound: dict):
         return _finite_inputs(formula_id, bound, fn(**bound))
     strings = tuple((k, v) for k, v in bound.items() if isinstance(v, str))
     arrays = {k: v for k, v in bound.items() if not isinstance(v, str)}
+    fold = _FOLDS[formula_id](dict(strings)) if formula_id in _FOLDS else None
+    if fold is not None:
+        static, folded, make = fold
+        strings = (("folded", static),)  # the key's; the values come as arrays
+        arrays = {**arrays, **{"folded " + k: jax.numpy.asarray(v) for k, v in folded.items()}}
     key = (formula_id, strings, tuple((k, v.shape, v.dtype, v.weak_type) for k, v in arrays.items()))
     entry = _COMPILED.get(key)
     if entry is None:
         checks: list = []
 
         def run(arrays):
-            named = {**arrays, **dict(strings)}
+            if fold is not None:
+                plain = {k: v for k, v in arrays.items() if not k.startswith("folded ")}
+                named = {**plain, **make({k[len("folded "):]: v for k, v in arrays.items() if k.startswith("folded ")})}
+            else:
+                named = {**arrays, **dict(strings)}
             with deferred_checks() as sink:
                 result = _finite_inputs(formula_id, named, fn(**named))
             checks[:] = [(name, rule) for _, name, rule in sink]

@@ -10,6 +10,9 @@ angles reversed."""
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
+
+import numpy as np
 
 from cgconform.spec import euler as S
 from cgconform.spec import quaternions as SQ
@@ -17,26 +20,75 @@ from cgconform.spec.errors import DomainError
 from cgconform.spec.planes import unit_rule
 from cgconform.spec.transforms import ORTHO_TOL
 
-from .core import asarrays, implements, need_shape, reject, unit_roundoff
+from .core import asarrays, folds_strings, implements, need_shape, reject, unit_roundoff
 from .quaternions import det3, hamilton_product, unit_bad
 from .transforms import matmul, rotation_rows
 
 __all__ = ["euler_to_matrix", "euler_to_quat", "euler_from_matrix", "euler_from_quat"]
 
 
+class FoldedSeq(NamedTuple):
+    """A sequence inside a compiled call on jax (core.folds_strings): its axes i, j, k as traced
+    integers, so that the sequences of one family, intrinsic or not and Tait-Bryan or proper, share
+    one compilation (4 in all, not 24). The arithmetic is the same, element for element: an entry
+    is read at a traced index instead of a fixed one, and a factor is selected among the three axes'
+    instead of built for one."""
+    i: object
+    j: object
+    k: object
+    intrinsic: bool
+    tait: bool
+
+
+def _fold_seq(strings):
+    parsed = S.axes_of(strings.get("seq"))
+    if parsed is None:
+        return None  # the call itself raises, naming seq
+    i, j, k, intrinsic = parsed
+    return ((intrinsic, i != k), {"seq": np.asarray([i, j, k], dtype=np.int32)},
+            lambda traced: {"seq": FoldedSeq(traced["seq"][0], traced["seq"][1], traced["seq"][2], intrinsic, i != k)})
+
+
 def parse_seq(seq):
     """(i, j, k, intrinsic), or a DomainError naming seq."""
+    if isinstance(seq, FoldedSeq):
+        return seq.i, seq.j, seq.k, seq.intrinsic
     parsed = S.axes_of(seq)
     if parsed is None:
         raise DomainError("seq", S.SEQ_RULE)
     return parsed
 
 
+def _is_tait(seq):
+    return seq.tait if isinstance(seq, FoldedSeq) else S.is_tait_bryan(seq)
+
+
 def _order(seq, angles):
-    """The (axis, angle) factors of the product, left to right."""
+    """The (axis, angle) factors of the product, left to right (the axis 0, 1 or 2)."""
     i, j, k, intrinsic = parse_seq(seq)
-    f = [("xyz"[n], angles[..., m]) for m, n in enumerate((i, j, k))]
+    f = [(n, angles[..., m]) for m, n in enumerate((i, j, k))]
     return f if intrinsic else f[::-1]
+
+
+def _rotation(xp, n, t):
+    """R_n(t), 3 x 3; for a traced axis n the entries of R_x, R_y or R_z selected (the same values)."""
+    if isinstance(n, int):
+        return rotation_rows(xp, "xyz"[n], t, 3)
+    c, s = xp.cos(t), xp.sin(t)
+    z = xp.zeros_like(t)
+    o = xp.ones_like(z)
+    ms = -s
+    rows = [[None] * 3 for _ in range(3)]
+    for r in range(3):
+        for q in range(3):
+            # about axis a: rows[a][a] = 1, its plane (a + 1, a + 2): c on the diagonal, -s above, s below
+            if r == q:
+                rows[r][q] = xp.where(n == r, o, c)
+            else:
+                a = 3 - r - q  # the axis of the plane {r, q}
+                above = (r - a) % 3 == 1  # (r, q) = (a + 1, a + 2)
+                rows[r][q] = xp.where(n == a, ms if above else s, z)
+    return xp.stack([xp.stack(row, axis=-1) for row in rows], axis=-2)
 
 
 @implements("euler.to_matrix")
@@ -45,15 +97,19 @@ def euler_to_matrix(angles, seq):
     applied first, about the fixed x axis); likewise for the other 22 conventions."""
     xp, (angles,) = asarrays(angles=angles)
     need_shape("angles", angles, (3,))
-    A, B, C = [rotation_rows(xp, ax, t, 3) for ax, t in _order(seq, angles)]
+    A, B, C = [_rotation(xp, n, t) for n, t in _order(seq, angles)]
     return matmul(xp, matmul(xp, A, B), C)
 
 
-def _axis_quat(xp, axis, t):
+def _axis_quat(xp, n, t):
     h = t * 0.5
     z = xp.zeros_like(h)
-    parts = [xp.cos(h), z, z, z]
-    parts[1 + "xyz".index(axis)] = xp.sin(h)
+    if isinstance(n, int):
+        parts = [xp.cos(h), z, z, z]
+        parts[1 + n] = xp.sin(h)
+    else:
+        sh = xp.sin(h)
+        parts = [xp.cos(h)] + [xp.where(n == a, sh, z) for a in range(3)]
     return xp.stack(parts, axis=-1)
 
 
@@ -63,7 +119,7 @@ def euler_to_quat(angles, seq):
     (q_x(a) q_y(b) q_z(c) for 'XYZ', q_z(c) q_y(b) q_x(a) for 'xyz'); the plain product's sign."""
     xp, (angles,) = asarrays(angles=angles)
     need_shape("angles", angles, (3,))
-    a, b, c = [_axis_quat(xp, ax, t) for ax, t in _order(seq, angles)]
+    a, b, c = [_axis_quat(xp, n, t) for n, t in _order(seq, angles)]
     return hamilton_product(xp, hamilton_product(xp, a, b), c)
 
 
@@ -83,11 +139,13 @@ def _atan2_where(xp, use, y, x):
     return xp.atan2(xp.where(use, y, xp.zeros_like(y)), xp.where(use, x, xp.ones_like(x)))
 
 
-def _intrinsic(xp, P, i, j, k3, zero_first, lock_tol=S.LOCK_TOL):
-    """spec.euler._intrinsic_angles on floats: (a, b, c) of R_i(a) R_j(b) R_k3(c) = P."""
+def _intrinsic(xp, P, i, j, k3, zero_first, tait, lock_tol=S.LOCK_TOL):
+    """spec.euler._intrinsic_angles on floats: (a, b, c) of R_i(a) R_j(b) R_k3(c) = P (tait: k3 != i)."""
     k = 3 - i - j
-    eps = 1.0 if (j - i) % 3 == 1 else -1.0
-    tait = k3 != i
+    if isinstance(i, int):
+        eps = 1.0 if (j - i) % 3 == 1 else -1.0
+    else:  # traced axes: the same +-1, in P's dtype (a float64 scalar would widen float32)
+        eps = xp.where((j - i) % 3 == 1, xp.asarray(1.0, dtype=P.dtype), xp.asarray(-1.0, dtype=P.dtype))
 
     def E(r, c):
         return P[..., r, c]
@@ -134,10 +192,11 @@ def wrap_pi(xp, a):
 
 def extract_angles(xp, P, seq, lock_tol=S.LOCK_TOL):
     i, j, k, intrinsic = parse_seq(seq)
+    tait = _is_tait(seq)
     if intrinsic:
-        a, b, c = _intrinsic(xp, P, i, j, k, False, lock_tol)
+        a, b, c = _intrinsic(xp, P, i, j, k, False, tait, lock_tol)
     else:  # extrinsic (a, b, c) = intrinsic reversed sequence (c, b, a); the lock zeroes our third angle
-        c, b, a = _intrinsic(xp, P, k, j, i, True, lock_tol)
+        c, b, a = _intrinsic(xp, P, k, j, i, True, tait, lock_tol)
     return xp.stack([wrap_pi(xp, a), b, wrap_pi(xp, c)], axis=-1)
 
 
@@ -180,3 +239,7 @@ def euler_from_quat(q, seq):
     parse_seq(seq)
     bad = unit_bad(xp, q, SQ.QUAT_UNIT_CHECK)
     return reject(xp, bad, extract_angles(xp, quat_rotation(xp, q), seq), "q", unit_rule("q"))
+
+
+for _id in ("euler.to_matrix", "euler.to_quat", "euler.from_matrix", "euler.from_quat"):
+    folds_strings(_id, _fold_seq)
