@@ -441,7 +441,7 @@ def times_pow2(xp, x, E):
     fi = xp.finfo(x.dtype)
     emin = int(np.frexp(float(fi.smallest_normal))[1]) - 1  # -1022, -126
     emax = int(np.frexp(float(fi.max))[1]) - 1  # 1023, 127 (log2 of the maximum rounds up to 1024)
-    for _ in range(3):  # the third step's E is within [emin, emax] for any |E| the callers give
+    for _ in range(3):  # |E| beyond three exponent ranges: 0 or inf, as the exact result rounds
         step = xp.clip(E, emin, emax)
         x = x * pow2(xp, step, x)
         E = E - step
@@ -462,7 +462,7 @@ def exponent(xp, x, nonnegative=False):
         E = _normal_exponent(x if nonnegative else np.abs(x), fmt)
         if E is not None:
             return E
-    a = xp.abs(_no_gradient(x))
+    a = xp.abs(constant(x))  # integers come out: no gradient to carry
     sub = a < float(xp.finfo(x.dtype).smallest_normal)  # 0 and subnormals: scaled up by 2^mant+1, exactly
     a = xp.where(sub, a * float(2.0 ** (mant + 1)), a)
     biased = _bits_as(a, "int") >> mant  # the sign bit is clear
@@ -508,16 +508,6 @@ _INT = {64: np.int64, 32: np.int32}
 _UINT = {64: np.uint64, 32: np.uint32}
 
 
-def _no_gradient(x):
-    if array_api_compat.is_torch_array(x):
-        return x.detach()
-    if array_api_compat.is_jax_array(x) or is_traced(x):
-        import jax
-
-        return jax.lax.stop_gradient(x)
-    return x
-
-
 def _binade_steps(bits: int):
     # powers of two whose greedy sums reach every exponent of the format (2^k stays normal)
     return (512, 512, 256, 128, 64, 32, 16, 8, 4, 2, 1) if bits == 53 else (64, 64, 32, 16, 8, 4, 2, 1)
@@ -537,7 +527,7 @@ def _bits_as(x, to: str):
         width = torch.finfo(x.dtype).bits if x.dtype.is_floating_point else torch.iinfo(x.dtype).bits
         dtype = {64: torch.int64, 32: torch.int32}[width] if to == "int" else getattr(torch, to)
         return x.view(dtype)
-    if array_api_compat.is_jax_array(x) or is_traced(x):
+    if array_api_compat.is_jax_array(x):  # tracers too
         import jax
         import jax.numpy as jnp
 
