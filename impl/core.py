@@ -503,6 +503,22 @@ def pow2(xp, k, like):
     return _bits_as(b, str(like.dtype).split(".")[-1])
 
 
+def binade_factors(xp, E, like):
+    """(2^-h, 2^(h - E)) for h = E // 2: two normal powers of two whose product is 2^-E, for any E
+    that exponent gives (subnormals' included), so that x 2^-E is x * f * g exactly, no factor
+    leaving the range. Multiplying rather than ldexp(x, -E): torch 2.13's ldexp has a zero
+    gradient for negative exponents."""
+    h = E >> 1  # E // 2 (an arithmetic shift: one operation where floor division is several on jax)
+    return pow2(xp, -h, like), pow2(xp, h - E, like)
+
+
+def power_of_two(xp, E, like):
+    """2^E for any E that exponent gives, as the product 2^h 2^(E - h) of two normal powers (2^E
+    itself may be subnormal)."""
+    h = E >> 1
+    return pow2(xp, h, like) * pow2(xp, E - h, like)
+
+
 _FORMATS = {"float64": (64, 52, 1023), "float32": (32, 23, 127)}  # width, mantissa bits, bias
 _INT = {64: np.int64, 32: np.int32}
 _UINT = {64: np.uint64, 32: np.uint32}
@@ -520,11 +536,10 @@ def _as_int(xp, k, width):
 def _bits_as(x, to: str):
     """x's bits reinterpreted: a float as the signed integer of its width ("int"), or an integer as
     the float dtype named."""
-    width = x.dtype.itemsize * 8 if hasattr(x.dtype, "itemsize") else None
+    width = x.dtype.itemsize * 8  # numpy's, jax's and torch's dtypes all have it
     if array_api_compat.is_torch_array(x):
         import torch
 
-        width = torch.finfo(x.dtype).bits if x.dtype.is_floating_point else torch.iinfo(x.dtype).bits
         dtype = {64: torch.int64, 32: torch.int32}[width] if to == "int" else getattr(torch, to)
         return x.view(dtype)
     if array_api_compat.is_jax_array(x):  # tracers too
@@ -578,14 +593,10 @@ def _to_binade(xp, P):
     else:
         m = xp.max(A, axis=-1, keepdims=True)
     if native_library(P) is not None:
-        # m = f 2^E, f in [1, 2) (E = 0 for 0, inf and NaN). Multiply by the factors rather than
-        # ldexp(P, .): torch 2.13's ldexp has a zero gradient for negative exponents. Two factors
-        # 2^(-h), 2^(h - E), each normal, so none leaves the range.
+        # m = f 2^E, f in [1, 2) (E = 0 for 0, inf and NaN)
         E = exponent(xp, m)
-        h = E >> 1  # E // 2 (an arithmetic shift: one operation where floor division is several on jax)
-        scaled = P * pow2(xp, -h, m) * pow2(xp, h - E, m)
-        inv = pow2(xp, h, m) * pow2(xp, E - h, m)
-        return scaled, inv[..., 0]
+        f, g = binade_factors(xp, E, m)
+        return P * f * g, power_of_two(xp, E, m)[..., 0]
     bits = 53 if float(xp.finfo(P.dtype).eps) == 2.0 ** -52 else 24
     one = xp.ones_like(m)
     inv = one
@@ -635,9 +646,8 @@ def to_binade_parts(xp, parts, equivariant_within=None):
         s, inv = to_binade(xp, xp.stack(parts, axis=-1))
         return [s[..., i] for i in range(len(parts))], inv
     E = exponent(xp, m, nonnegative=True)
-    h = E >> 1  # E // 2
-    f, g = pow2(xp, -h, m), pow2(xp, h - E, m)
-    return [p * f * g for p in parts], pow2(xp, h, m) * pow2(xp, E - h, m)
+    f, g = binade_factors(xp, E, m)
+    return [p * f * g for p in parts], power_of_two(xp, E, m)
 
 
 def _within_binades(a, k):

@@ -13,7 +13,8 @@ import numpy as np
 
 from cgconform.spec.projections import FAR_RULE, LOOK_AT_REJECT, NEAR_RULE, SIZE_RULES, UP_RULE, pi_below
 
-from .core import asarrays, exponent, implements, lastdot, need_shape, pow2, reject, to_binade, unit_roundoff
+from .core import (asarrays, binade_factors, exponent, implements, lastdot, need_shape, pow2, reject, to_binade,
+                   unit_roundoff)
 from .euclid import cross_kernel, sqrt_sumsq
 
 __all__ = ["perspective_project", "perspective_matrix", "parallel_project", "parallel_matrix", "look_at",
@@ -47,8 +48,8 @@ def _split(xp, x):
     """x = m 2^e exactly, |m| in [1, 2) (m = 0 for x = 0): m by multiplying with two normal powers
     of two (gradients flow; torch's ldexp has none for negative exponents), e an integer array."""
     E = exponent(xp, x)
-    h = E >> 1  # E // 2
-    return x * pow2(xp, -h, x) * pow2(xp, h - E, x), E
+    f, g = binade_factors(xp, E, x)
+    return x * f * g, E
 
 
 def _times_pow2(xp, like, K):

@@ -234,3 +234,57 @@ def test_compiled_equals_eager_on_jax(formula):
         with eager_jax():
             eager = _outcome(fn, case)
         assert compiled == eager, (case, compiled, eager)
+
+
+def _euler_fold_mismatches(ids):
+    """The (ID, sequence) pairs where impl on jax compiled, the sequence folded into traced axes,
+    parts from eager jax's bits, over all 24 sequences at and near the lock; and the number of
+    compilations the IDs took."""
+    from cgconform.impl import core
+    from cgconform.impl.core import eager_jax
+    from cgconform.spec import euler as SE
+
+    rng = np.random.default_rng(9)
+    angles = rng.uniform(-np.pi, np.pi, (6, 3))
+    angles[:3, 1] = [np.pi / 2 + 1e-9, 0.0, np.pi - 1e-17]
+    before = set(core._COMPILED)
+    differ = []
+    for seq in sorted(SE.SEQUENCES):
+        inputs = {"euler.to_matrix": {"angles": angles}, "euler.to_quat": {"angles": angles},
+                  "euler.from_matrix": {"R": IMPLS["euler.to_matrix"](angles, seq)},
+                  "euler.from_quat": {"q": IMPLS["euler.to_quat"](angles, seq)}}
+        for fid in ids:
+            case = {**{k: np.asarray(v) for k, v in inputs[fid].items()}, "seq": seq}
+            compiled = _outcome(IMPLS[fid], case)
+            with eager_jax():
+                eager = _outcome(IMPLS[fid], case)
+            if compiled != eager:
+                differ.append((fid, seq))
+    return differ, len([k for k in core._COMPILED if k not in before])
+
+
+def test_euler_sequences_share_compilations_with_eager_bits(monkeypatch):
+    """The Euler IDs pass a sequence's axes to the compiled call as traced integers (impl.euler.
+    FoldedSeq): every sequence gives eager jax's bits, and the 24 share four compilations per ID
+    and shape (intrinsic or not, Tait-Bryan or proper). Planted: a fold that hands the compiled
+    call the axes reversed."""
+    from cgconform.impl import core
+    from cgconform.impl.core import jit_matches_eager
+
+    _backend("jax")
+    if not jit_matches_eager():
+        pytest.skip("jax.jit fuses into FMAs on this machine: impl on jax runs eagerly")
+    ids = ["euler.to_matrix", "euler.to_quat", "euler.from_matrix", "euler.from_quat"]
+    differ, compiled = _euler_fold_mismatches(ids)
+    assert not differ
+    assert compiled <= 4 * len(ids)  # unfolded: 24 per ID
+    fold = core._FOLDS["euler.to_matrix"]
+
+    def reversed_axes(strings):
+        static, arrays, make = fold(strings)
+        return static, {k: v[::-1].copy() for k, v in arrays.items()}, make
+
+    monkeypatch.setitem(core._FOLDS, "euler.to_matrix", reversed_axes)
+    monkeypatch.setattr(core, "_COMPILED", {})
+    differ, _ = _euler_fold_mismatches(["euler.to_matrix"])
+    assert ("euler.to_matrix", "XYZ") in differ

@@ -118,22 +118,45 @@ def _outcome(fn, kw):
     return (a.dtype, a.shape, a.tobytes())
 
 
-@pytest.mark.parametrize("dtype", [np.float64, np.float32])
-@pytest.mark.parametrize("id", IDS)
-def test_numpy_fast_paths_give_the_plain_routes_bits(id, dtype, monkeypatch):
+def _fast_and_plain(id, dtype, monkeypatch):
+    """(labels where the fast paths and the plain route part, the fast outcomes, the band test's answers)."""
     rng = np.random.default_rng([IDS.index(id), np.dtype(dtype).itemsize])
     cases = _cases(id, dtype, rng)
     seen = []  # the band test's answers: the unscaled route must be taken, and refused
     within = core._within_binades
-    monkeypatch.setattr(core, "_within_binades", lambda a, k: seen.append(within(a, k)) or seen[-1])
-    fast = [_outcome(IMPLS[id], kw) for _, kw in cases]
+    with monkeypatch.context() as m:
+        m.setattr(core, "_within_binades", lambda a, k: seen.append(within(a, k)) or seen[-1])
+        fast = [_outcome(IMPLS[id], kw) for _, kw in cases]
+        m.setattr(core, "_NUMPY_TYPES", ())  # numpy arrays now take the route of jax and torch
+        plain = [_outcome(IMPLS[id], kw) for _, kw in cases]
+    return [label for (label, _), f, p in zip(cases, fast, plain) if f != p], fast, seen
+
+
+@pytest.mark.parametrize("dtype", [np.float64, np.float32])
+@pytest.mark.parametrize("id", IDS)
+def test_numpy_fast_paths_give_the_plain_routes_bits(id, dtype, monkeypatch):
+    differ, fast, seen = _fast_and_plain(id, dtype, monkeypatch)
+    assert not differ
     if id == "rotvec.to_quat":
         assert True in seen and False in seen
-    monkeypatch.setattr(core, "_NUMPY_TYPES", ())  # numpy arrays now take the route of jax and torch
-    plain = [_outcome(IMPLS[id], kw) for _, kw in cases]
-    for (label, _), f, p in zip(cases, fast, plain):
-        assert f == p, label
     assert sum(f[0] == "raises" for f in fast) >= 1 and sum(f[0] != "raises" for f in fast) >= 10
+
+
+def test_the_same_bits_tests_catch_their_planted_bugs(monkeypatch):
+    """Planted: rotvec.to_quat's unscaled band too wide (2^+-1000, where the unscaled squares
+    overflow), and an exponent that reads a subnormal's bits as if it were normal."""
+    from cgconform.impl import axis_angle
+
+    with monkeypatch.context() as m:
+        m.setattr(axis_angle, "_QUAT_EQUIVARIANT", {np.dtype(np.float64): 1000, np.dtype(np.float32): 120})
+        assert _fast_and_plain("rotvec.to_quat", np.float64, monkeypatch)[0]
+    with monkeypatch.context() as m:
+        def no_subnormals(a, fmt):  # the bits route with its subnormal fallback taken out
+            b = np.asarray(a).view(np.int64) >> fmt[1]
+            return (b - fmt[2]) * ((b - 1).view(np.uint64) < 2 * fmt[2])
+
+        m.setattr(core, "_normal_exponent", no_subnormals)
+        assert _exponent_mismatch("numpy", np.float64) is not None
 
 
 def test_branches_take_the_first_true_mask_elementwise():
@@ -235,18 +258,27 @@ def test_exponent_and_pow2_from_the_bits_are_frexp_and_ldexp(backend, dtype):
         xp = array_api_compat_namespace(backend_module(backend))
     except ImportError as e:
         pytest.skip(f"{backend}: {e}")
-    x = _special_floats(dtype)
-    xb = to_backend(backend, x)
-    _, e = core.native_library(xb).frexp(xb)
-    want = np.asarray(from_backend(xp.where((xb != 0) & xp.isfinite(xb), e - 1, xp.zeros_like(e))))
-    got = np.asarray(from_backend(core.exponent(xp, xb)))
-    assert np.array_equal(got, want), x[got != want][:5]
+    assert _exponent_mismatch(backend, dtype) is None
     fi = np.finfo(dtype)
     emin, emax = int(np.frexp(float(fi.smallest_normal))[1]) - 1, int(np.frexp(float(fi.max))[1]) - 1
     k = np.arange(emin, emax + 1)
     like = to_backend(backend, np.ones(len(k), dtype=dtype))
     p = np.asarray(from_backend(core.pow2(xp, to_backend(backend, k), like)))
     assert p.dtype == dtype and np.array_equal(p, np.ldexp(np.ones(len(k), dtype=dtype), k))
+
+
+def _exponent_mismatch(backend, dtype):
+    """None where core.exponent is the frexp route's on every special and random float, else some of
+    the floats where it is not."""
+    from cgconform.properties.target import backend_module, from_backend, to_backend
+
+    xp = array_api_compat_namespace(backend_module(backend))
+    x = _special_floats(dtype)
+    xb = to_backend(backend, x)
+    _, e = core.native_library(xb).frexp(xb)
+    want = np.asarray(from_backend(xp.where((xb != 0) & xp.isfinite(xb), e - 1, xp.zeros_like(e))))
+    got = np.asarray(from_backend(core.exponent(xp, xb)))
+    return None if np.array_equal(got, want) else x[got != want][:5]
 
 
 def array_api_compat_namespace(module):
