@@ -84,7 +84,7 @@ def _cases(id, dtype, rng):
             if edge is not None:
                 b[-1, 0] = edge
             out.append((label, {"r": b}))
-        # and a batch where skipping the scaling would change the bits: squares subnormal unscaled
+        # and a whole batch of tiny vectors (the series' branch: their squares are subnormal unscaled)
         out.append(("all tiny", {"r": (rng.normal(size=(500, 3)) * 2.0 ** (-520 if k == 200 else -70)).astype(dtype)}))
         return out
     q = _unit_quats(rng, dtype, 2000)
